@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.16)
+project(qmp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Feature-aware partitions of quad meshes from the motorcycle graph")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # CGAL warns (and is slow) in Debug; Release is what users measure.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(QMP_BUILD_CLI "Build the qmp command-line tool" ON)
+option(QMP_BUILD_TESTS "Build the test suite" ON)
+option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" OFF)
+option(QMP_BUILD_BSPLINE "Build the B-spline fitting module (needs Eigen)" ON)
+
+find_program(QMP_CCACHE ccache)
+if(QMP_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${QMP_CCACHE})
+endif()
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# --- the header-only library -------------------------------------------------
+add_library(qmp INTERFACE)
+add_library(qmp::qmp ALIAS qmp)
+target_include_directories(qmp INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(qmp INTERFACE CGAL::CGAL Boost::boost)
+target_compile_features(qmp INTERFACE cxx_std_17)
+
+install(TARGETS qmp EXPORT qmpTargets)
+install(DIRECTORY include/qmp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT qmpTargets NAMESPACE qmp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/qmp)
+configure_package_config_file(cmake/qmpConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/qmpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/qmp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/qmpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qmpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/qmpConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/qmp)
+
+# --- the B-spline fitting module (optional; the partitioning library does not depend on it) ---
+if(QMP_BUILD_BSPLINE)
+  include(cmake/qmp_bspline.cmake OPTIONAL)
+endif()
+
+# --- command-line tool ---------------------------------------------------------
+if(QMP_BUILD_CLI)
+  add_subdirectory(src)
+endif()
+
+# --- tests ---------------------------------------------------------------------
+if(QMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+if(QMP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()

@@ -1,0 +1,260 @@
+// Reading quad meshes from OFF, OBJ and PLY files, with errors that say where the file is wrong.
+//
+// CGAL's soup readers answer a malformed file with `false` and nothing more; a user with a
+// 50,000-face file needs to know which line and which element. So OFF and OBJ, the two text formats
+// our meshes come in, are parsed here with line numbers, and PLY (often binary) goes through
+// `CGAL::IO::read_PLY`. Whatever the format, the soup is then checked by `validate_quad_soup()`
+// and only a valid soup becomes a mesh, with vertices and faces in the file's order.
+#ifndef QMP_IO_READ_QUAD_MESH_H
+#define QMP_IO_READ_QUAD_MESH_H
+
+#include <qmp/validate_quad_mesh.h>
+
+#include <CGAL/IO/PLY.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace qmp {
+namespace IO {
+
+namespace internal {
+
+inline Invalid_mesh_error file_error(const std::string& file, std::size_t line, const std::string& what) {
+  std::ostringstream out;
+  out << file;
+  if (line > 0) out << ":" << line;
+  out << ": " << what;
+  return Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::file, line);
+}
+
+inline std::vector<std::string> tokens(const std::string& line) {
+  std::vector<std::string> result;
+  std::istringstream in(line);
+  for (std::string t; in >> t;) {
+    if (t[0] == '#') break;
+    result.push_back(t);
+  }
+  return result;
+}
+
+// strtod accepts "nan" and "inf": such coordinates are read, and rejected by the validation with
+// the vertex's index, which says more than a parse error would.
+inline bool parse_double(const std::string& t, double& value) {
+  const char* begin = t.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(begin, &end);
+  return end != begin && *end == '\0';
+}
+
+inline bool parse_index(const std::string& t, long long& value) {
+  const char* begin = t.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtoll(begin, &end, 10);
+  return end != begin && (*end == '\0' || *end == '/') && errno == 0;
+}
+
+template <typename Point>
+void read_off(std::istream& in, const std::string& file, std::vector<Point>& points,
+              std::vector<std::vector<std::size_t>>& polygons) {
+  std::string line;
+  std::size_t line_number = 0;
+  std::vector<std::string> t;
+  auto next_line = [&]() {  // next line with content; false at end of file
+    while (std::getline(in, line)) {
+      ++line_number;
+      t = tokens(line);
+      if (!t.empty()) return true;
+    }
+    return false;
+  };
+  if (!next_line()) throw file_error(file, 0, "the file is empty");
+  // Header: OFF and its variants (COFF, NOFF, CNOFF, STOFF, ...), possibly written "N OFF", possibly
+  // followed by the counts on the same line.
+  std::size_t first = 0;
+  std::string header = t[0];
+  if (header.size() == 1 && t.size() > 1 && t[1] == "OFF") {  // "N OFF" as some tools write it
+    header += t[1];
+    first = 1;
+  }
+  if (header.size() < 3 || header.compare(header.size() - 3, 3, "OFF") != 0)
+    throw file_error(file, line_number, "not an OFF file: the first line should be 'OFF', it is '" + line + "'");
+  if (header.find("4") != std::string::npos || header.find("n") == 0)
+    throw file_error(file, line_number, "OFF variant '" + header + "' (not 3D) is not supported");
+  std::vector<std::string> counts(t.begin() + static_cast<std::ptrdiff_t>(first) + 1, t.end());
+  if (counts.empty()) {
+    if (!next_line()) throw file_error(file, line_number, "the file ends before the vertex and face counts");
+    counts = t;
+  }
+  long long nv = -1, nf = -1;
+  if (counts.size() < 2 || !parse_index(counts[0], nv) || !parse_index(counts[1], nf) || nv < 0 || nf < 0)
+    throw file_error(file, line_number, "expected the vertex and face counts, found '" + line + "'");
+  points.clear();
+  polygons.clear();
+  points.reserve(static_cast<std::size_t>(nv));
+  polygons.reserve(static_cast<std::size_t>(nf));
+  for (long long i = 0; i < nv; ++i) {
+    if (!next_line()) {
+      std::ostringstream out;
+      out << "the file ends after " << i << " of the " << nv << " vertices it announces";
+      throw file_error(file, line_number, out.str());
+    }
+    double x, y, z;
+    if (t.size() < 3 || !parse_double(t[0], x) || !parse_double(t[1], y) || !parse_double(t[2], z)) {
+      std::ostringstream out;
+      out << "vertex " << i << ": expected three coordinates, found '" << line << "'";
+      throw file_error(file, line_number, out.str());
+    }
+    points.emplace_back(x, y, z);
+  }
+  // A face is its vertex count and that many indices, which some writers spread over several
+  // lines; what follows the indices on their last line (a colour) is ignored.
+  for (long long i = 0; i < nf; ++i) {
+    auto ends = [&]() {
+      std::ostringstream out;
+      out << "the file ends after " << i << " of the " << nf << " faces it announces";
+      return file_error(file, line_number, out.str());
+    };
+    if (!next_line()) throw ends();
+    long long k = -1;
+    if (!parse_index(t[0], k) || k < 0) {
+      std::ostringstream out;
+      out << "face " << i << ": expected a vertex count, found '" << t[0] << "'";
+      throw file_error(file, line_number, out.str());
+    }
+    std::vector<std::size_t> polygon;
+    std::size_t next_token = 1;
+    while (static_cast<long long>(polygon.size()) < k) {
+      if (next_token == t.size()) {
+        if (!next_line()) throw ends();
+        next_token = 0;
+      }
+      long long index = -1;
+      if (!parse_index(t[next_token], index) || index < 0) {
+        std::ostringstream out;
+        out << "face " << i << ": '" << t[next_token] << "' is not a vertex index";
+        throw file_error(file, line_number, out.str());
+      }
+      polygon.push_back(static_cast<std::size_t>(index));
+      ++next_token;
+    }
+    polygons.push_back(std::move(polygon));
+  }
+}
+
+template <typename Point>
+void read_obj(std::istream& in, const std::string& file, std::vector<Point>& points,
+              std::vector<std::vector<std::size_t>>& polygons) {
+  points.clear();
+  polygons.clear();
+  std::string line;
+  std::size_t line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::vector<std::string> t = tokens(line);
+    if (t.empty()) continue;
+    if (t[0] == "v") {
+      double x, y, z;
+      if (t.size() < 4 || !parse_double(t[1], x) || !parse_double(t[2], y) || !parse_double(t[3], z)) {
+        std::ostringstream out;
+        out << "vertex " << points.size() << ": expected 'v x y z', found '" << line << "'";
+        throw file_error(file, line_number, out.str());
+      }
+      points.emplace_back(x, y, z);
+    } else if (t[0] == "f") {
+      std::vector<std::size_t> polygon;
+      for (std::size_t j = 1; j < t.size(); ++j) {
+        long long index = 0;
+        if (!parse_index(t[j], index) || index == 0) {
+          std::ostringstream out;
+          out << "face " << polygons.size() << ": '" << t[j] << "' is not a vertex reference";
+          throw file_error(file, line_number, out.str());
+        }
+        // OBJ counts from 1; negative references count back from the last vertex read so far.
+        const long long absolute = index > 0 ? index - 1 : static_cast<long long>(points.size()) + index;
+        if (absolute < 0) {
+          std::ostringstream out;
+          out << "face " << polygons.size() << ": relative vertex reference " << index
+              << " points before the first vertex";
+          throw file_error(file, line_number, out.str());
+        }
+        polygon.push_back(static_cast<std::size_t>(absolute));
+      }
+      polygons.push_back(std::move(polygon));
+    } else if (t[0].size() > 16 || !std::all_of(t[0].begin(), t[0].end(), [](unsigned char c) {
+                 return std::isalnum(c) || c == '_';
+               })) {
+      throw file_error(file, line_number, "not an OBJ statement: '" + line + "'");
+    }
+    // vt, vn, g, o, s, usemtl, mtllib, l, ...: carry no connectivity qmp uses.
+  }
+  if (points.empty() && polygons.empty()) throw file_error(file, 0, "the file holds no vertex and no face");
+}
+
+inline std::string lowercase_extension(const std::string& file) {
+  const std::size_t dot = file.find_last_of('.');
+  if (dot == std::string::npos || file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/'))
+    return std::string();
+  std::string ext = file.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace internal
+
+/// Reads an OFF, OBJ or PLY file (chosen by the extension) into a polygon soup, without checking
+/// it. \throws Invalid_mesh_error (element `file`) when the file cannot be opened or parsed; the
+/// message gives the file, the line and what was expected.
+template <typename Point>
+void read_polygon_soup(const std::string& file, std::vector<Point>& points,
+                       std::vector<std::vector<std::size_t>>& polygons) {
+  const std::string ext = internal::lowercase_extension(file);
+  if (ext != "off" && ext != "obj" && ext != "ply")
+    throw internal::file_error(file, 0, "unknown format '" + ext + "': qmp reads .off, .obj and .ply files");
+  std::ifstream in(file, ext == "ply" ? std::ios::binary : std::ios::in);
+  if (!in) throw internal::file_error(file, 0, "cannot open the file for reading");
+  if (ext == "off") {
+    internal::read_off(in, file, points, polygons);
+  } else if (ext == "obj") {
+    internal::read_obj(in, file, points, polygons);
+  } else {
+    points.clear();
+    polygons.clear();
+    if (!CGAL::IO::read_PLY(in, points, polygons))
+      throw internal::file_error(file, 0, "cannot parse the file as PLY");
+  }
+}
+
+/// Reads `file`, checks it with `validate_quad_soup()` and builds `mesh` from it (cleared first).
+/// Vertices and faces of `mesh` come in the file's order, isolated vertices included, so that the
+/// indices of a `CGAL::Surface_mesh` are those of the file.
+/// \throws Invalid_mesh_error for an unreadable file or an invalid mesh; `mesh` is then left empty.
+template <typename PolygonMesh>
+void read_quad_mesh(const std::string& file, PolygonMesh& mesh) {
+  using Point = typename boost::property_traits<
+      typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  clear(mesh);
+  read_polygon_soup(file, points, polygons);
+  try {
+    validate_quad_soup(points, polygons);
+  } catch (const Invalid_mesh_error& e) {
+    throw Invalid_mesh_error(file + ": " + e.what(), e.element(), e.index());
+  }
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+}
+
+}  // namespace IO
+}  // namespace qmp
+
+#endif  // QMP_IO_READ_QUAD_MESH_H

@@ -1,0 +1,288 @@
+// The staged partitioning algorithm, in the style of `CGAL::Variational_shape_approximation`:
+// construct on a mesh, run the stages one by one, read the paths and the partition.
+//
+//   qmp::Motorcycle_graph<Mesh> mg(mesh);      // validates the input
+//   mg.add_extraordinary_seeds();              // one particle per edge of each extraordinary vertex
+//   mg.trace();                                // motorcycle tracing, constant speed
+//   mg.cut_non_disk_regions();                 // extra paths where a region is not a grid disk
+//   mg.output_partition(face_patch_map);       // face -> patch id
+//
+// `partition_quad_mesh()` runs the same stages in one call.
+#ifndef QMP_MOTORCYCLE_GRAPH_H
+#define QMP_MOTORCYCLE_GRAPH_H
+
+#include <qmp/cut_non_disk_regions.h>
+#include <qmp/internal/Patch_analysis.h>
+#include <qmp/internal/Quad_topology.h>
+#include <qmp/motorcycle_tracing.h>
+#include <qmp/parameters.h>
+#include <qmp/validate_quad_mesh.h>
+
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/Kernel_traits.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace qmp {
+
+/// Counts describing a partition.
+struct Partition_statistics {
+  std::size_t patches = 0;
+  std::size_t t_junctions = 0;     ///< regular interior vertices with exactly three path edges
+  std::size_t plus_junctions = 0;  ///< regular interior vertices with four path edges
+  std::size_t paths = 0;
+  std::size_t cut_paths = 0;
+  std::size_t traced_edges = 0;
+  std::size_t extraordinary_vertices = 0;
+};
+
+/// \tparam FaceGraph a model of `FaceGraph` (e.g. `CGAL::Surface_mesh`, `CGAL::Polyhedron_3`)
+/// \tparam VertexPointMap a readable vertex property map with a 3D point value type
+/// \tparam GeomTraits a model of `Kernel` (default: the kernel of the point type)
+template <typename FaceGraph,
+          typename VertexPointMap = typename boost::property_map<FaceGraph, CGAL::vertex_point_t>::const_type,
+          typename GeomTraits = typename CGAL::Kernel_traits<
+              typename boost::property_traits<VertexPointMap>::value_type>::Kernel>
+class Motorcycle_graph {
+ public:
+  using Graph_traits = boost::graph_traits<FaceGraph>;
+  using vertex_descriptor = typename Graph_traits::vertex_descriptor;
+  using halfedge_descriptor = typename Graph_traits::halfedge_descriptor;
+  using edge_descriptor = typename Graph_traits::edge_descriptor;
+  using face_descriptor = typename Graph_traits::face_descriptor;
+  using Point_3 = typename GeomTraits::Point_3;
+
+  /// A path: a straight chain of mesh edges, from its seed vertex to its end vertex.
+  struct Path {
+    std::vector<vertex_descriptor> vertices;
+    Path_kind kind;
+    Path_end end_reason;
+    vertex_descriptor seed() const { return vertices.front(); }
+    // a path is a range of vertices, as `check_structured_partition()` reads it
+    typename std::vector<vertex_descriptor>::const_iterator begin() const { return vertices.begin(); }
+    typename std::vector<vertex_descriptor>::const_iterator end() const { return vertices.end(); }
+  };
+
+  /// Validates `g` (see `validate_quad_mesh()`) and copies its connectivity. `g` must outlive this
+  /// object and stay unchanged. Vertices and faces are numbered by the graph's default index maps
+  /// (`CGAL::get_initialized_vertex_index_map(g)`...), the numbering used in messages and reports.
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
+  ///   \cgalParamNBegin{geom_traits} an instance of `GeomTraits` \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  /// \throws Invalid_mesh_error if `g` is not a valid quad mesh.
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  explicit Motorcycle_graph(const FaceGraph& g, const NamedParameters& np = parameters::default_values())
+      : graph_(g),
+        vpm_(CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, CGAL::internal_np::vertex_point),
+                                                get_const_property_map(CGAL::vertex_point, g))),
+        traits_(CGAL::parameters::choose_parameter<GeomTraits>(
+            CGAL::parameters::get_parameter(np, CGAL::internal_np::geom_traits))),
+        state_(internal::Quad_topology()) {
+    validate_quad_mesh(g, np);
+    vim_ = CGAL::get_initialized_vertex_index_map(g);
+    const auto fim = CGAL::get_initialized_face_index_map(g);
+    const auto him = CGAL::get_initialized_halfedge_index_map(g);
+    topology_ = internal::build_quad_topology(g, vim_, fim, him, halfedges_);
+    const auto& vim = vim_;
+    vertices_.assign(num_vertices(g), vertex_descriptor());
+    points_.resize(num_vertices(g));
+    for (vertex_descriptor v : vertices(g)) {
+      vertices_[get(vim, v)] = v;
+      points_[get(vim, v)] = get(vpm_, v);
+    }
+    faces_.assign(num_faces(g), face_descriptor());
+    for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
+    state_ = internal::Tracing_state(topology_);
+  }
+
+  /// \name Stages
+  /// @{
+
+  /// Places one particle on each non-border edge of every extraordinary vertex (interior vertex of
+  /// valence != 4, border vertex of valence >= 4); extraordinary vertices count as traced from the
+  /// start. Returns the number of particles placed.
+  std::size_t add_extraordinary_seeds() {
+    std::size_t placed = 0;
+    for (int v = 0; v < topology_.number_of_vertices(); ++v) {
+      if (!topology_.is_extraordinary(v)) continue;
+      state_.vertex_time[v] = 0.;
+      int h = topology_.out[v];
+      for (int k = 0; k < topology_.valence[v]; ++k, h = topology_.next_around_source(h)) {
+        if (topology_.is_border_edge(h >> 1)) continue;
+        const int p = state_.new_path(v, Path_kind::extraordinary, 0.);
+        pending_.push_back({p, h});
+        ++placed;
+      }
+    }
+    return placed;
+  }
+
+  /// Moves every placed particle with the speed policy `speed` (see `Constant_speed`) until all
+  /// have stopped.
+  template <typename SpeedPolicy = Constant_speed>
+  void trace(const SpeedPolicy& speed = SpeedPolicy()) {
+    const Seed_order seed_order{this};
+    internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
+    for (const Pending& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
+    pending_.clear();
+    engine.run();
+    drop_empty_paths();
+  }
+
+  /// Cuts every region that is not an m x n grid disk with extra straight paths (kind
+  /// `Path_kind::cut`); see `cut_non_disk_regions.h`. Returns the number of paths added.
+  /// \throws Partition_failure if some region cannot be cut (not observed on any test mesh).
+  std::size_t cut_non_disk_regions() {
+    auto vertex_less = [this](int a, int b) {
+      const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points_[a], points_[b]);
+      return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
+    };
+    const std::size_t added = internal::cut_non_disk_regions(topology_, state_, Seed_order{this}, vertex_less);
+    drop_empty_paths();
+    return added;
+  }
+  /// @}
+
+  /// \name Results
+  /// @{
+  std::size_t number_of_paths() const { return state_.paths.size(); }
+
+  Path path(std::size_t i) const {
+    const internal::Path_record& r = state_.paths[i];
+    Path p{{}, r.kind, r.end};
+    p.vertices.reserve(r.vertices.size());
+    for (int v : r.vertices) p.vertices.push_back(vertices_[v]);
+    return p;
+  }
+
+  std::vector<Path> paths() const {
+    std::vector<Path> result;
+    result.reserve(number_of_paths());
+    for (std::size_t i = 0; i < number_of_paths(); ++i) result.push_back(path(i));
+    return result;
+  }
+
+  /// Writes, for each edge, the index of its path, or -1 (as `std::size_t(-1)` for unsigned
+  /// value types) for an edge on no path.
+  template <typename EdgePathMap>
+  void output_edge_paths(EdgePathMap edge_path) const {
+    using Value = typename boost::property_traits<EdgePathMap>::value_type;
+    for (int e = 0; e < topology_.number_of_edges(); ++e)
+      put(edge_path, edge(halfedges_[2 * e], graph_), static_cast<Value>(state_.edge_path[e]));
+  }
+
+  /// Writes `true` for the edges on a path, `false` for the others.
+  template <typename EdgeIsConstrainedMap>
+  void output_constrained_edges(EdgeIsConstrainedMap constrained) const {
+    for (int e = 0; e < topology_.number_of_edges(); ++e)
+      put(constrained, edge(halfedges_[2 * e], graph_), state_.edge_path[e] != -1);
+  }
+
+  /// Writes, for each face, the index of its patch (0 to number of patches - 1, numbered in the
+  /// order of their first face). Returns the number of patches.
+  template <typename FacePatchMap>
+  std::size_t output_partition(FacePatchMap face_patch) const {
+    using Value = typename boost::property_traits<FacePatchMap>::value_type;
+    std::vector<int> label;
+    const std::size_t n = patch_labels(label);
+    for (int f = 0; f < topology_.number_of_faces(); ++f) put(face_patch, faces_[f], static_cast<Value>(label[f]));
+    return n;
+  }
+
+  /// The patch of each face, by face index; returns the number of patches.
+  std::size_t patch_labels(std::vector<int>& label) const {
+    return static_cast<std::size_t>(internal::label_regions(
+        topology_, [this](int e) { return topology_.is_border_edge(e) || state_.edge_path[e] != -1; }, label));
+  }
+
+  Partition_statistics statistics() const {
+    Partition_statistics s;
+    std::vector<int> label;
+    s.patches = patch_labels(label);
+    s.paths = number_of_paths();
+    for (const internal::Path_record& p : state_.paths) {
+      if (p.kind == Path_kind::cut) ++s.cut_paths;
+      s.traced_edges += p.number_of_edges();
+    }
+    for (int v = 0; v < topology_.number_of_vertices(); ++v) {
+      if (topology_.is_extraordinary(v)) ++s.extraordinary_vertices;
+      if (!topology_.is_regular_interior(v)) continue;
+      int traced = 0, h = topology_.out[v];
+      for (int k = 0; k < 4; ++k, h = topology_.next_around_source(h)) traced += state_.edge_path[h >> 1] != -1;
+      if (traced == 3) ++s.t_junctions;
+      if (traced == 4) ++s.plus_junctions;
+    }
+    return s;
+  }
+
+  bool is_extraordinary(vertex_descriptor v) const { return topology_.is_extraordinary(index(v)); }
+  /// @}
+
+  /// \name Access to the internal numbering (vertex and face indices of the index maps)
+  /// @{
+  const internal::Quad_topology& topology() const { return topology_; }
+  const internal::Tracing_state& tracing_state() const { return state_; }
+  vertex_descriptor vertex(int i) const { return vertices_[i]; }
+  face_descriptor face(int i) const { return faces_[i]; }
+  const Point_3& point(int i) const { return points_[i]; }
+  int index(vertex_descriptor v) const { return static_cast<int>(get(vim_, v)); }
+  const GeomTraits& geom_traits() const { return traits_; }
+  /// @}
+
+ private:
+  struct Pending {
+    int path;
+    int halfedge;
+  };
+
+  // Which of two particles meeting head-on inside an edge, having entered it at the same time,
+  // keeps the edge: the one whose seed comes first in lexicographic order of points (then of the
+  // other end of the seed edge), so that the choice does not depend on the numbering.
+  struct Seed_order {
+    const Motorcycle_graph* mg;
+    bool operator()(int a, int b) const {
+      const internal::Path_record &pa = mg->state_.paths[a], &pb = mg->state_.paths[b];
+      auto cmp = mg->traits_.compare_xyz_3_object();
+      CGAL::Comparison_result c = cmp(mg->points_[pa.seed()], mg->points_[pb.seed()]);
+      if (c == CGAL::EQUAL)
+        c = cmp(mg->points_[mg->topology_.target[pa.first_halfedge]], mg->points_[mg->topology_.target[pb.first_halfedge]]);
+      return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
+    }
+  };
+
+  // Paths that never crossed an edge (their first edge went to another path) carry nothing.
+  void drop_empty_paths() {
+    std::vector<int> new_id(state_.paths.size(), -1);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < state_.paths.size(); ++i) {
+      if (state_.paths[i].number_of_edges() == 0) continue;
+      new_id[i] = static_cast<int>(kept);
+      if (kept != i) state_.paths[kept] = std::move(state_.paths[i]);
+      ++kept;
+    }
+    if (kept == state_.paths.size()) return;
+    state_.paths.resize(kept);
+    for (int& p : state_.edge_path)
+      if (p != -1) p = new_id[p];
+  }
+
+  const FaceGraph& graph_;
+  VertexPointMap vpm_;
+  GeomTraits traits_;
+  internal::Quad_topology topology_;
+  internal::Tracing_state state_;
+  std::vector<halfedge_descriptor> halfedges_;
+  std::vector<vertex_descriptor> vertices_;
+  std::vector<face_descriptor> faces_;
+  std::vector<Point_3> points_;
+  std::vector<Pending> pending_;
+  typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
+};
+
+}  // namespace qmp
+
+#endif  // QMP_MOTORCYCLE_GRAPH_H

@@ -1,0 +1,327 @@
+// Shape of a region of faces: is it an m x n grid disk, and if not, how far from one.
+//
+// A region is a set of faces bounded by separator halfedges (border, path or patch change). Its
+// shape is read on the region cut open along its separators (the "unpinched" surface: a vertex
+// where the region touches itself counts once per fan of region faces):
+//   chi     Euler characteristic V - E + F of that surface,
+//   loops   number of boundary loops,
+//   fans    for each boundary vertex occurrence, the number of region faces in its fan:
+//           1 convex corner, 2 straight, 3 or more concave (a dangling path's tip has 4),
+//   pinches vertices met more than once by the boundary loops,
+//   irregular interior vertices of valence != 4.
+// By the discrete Gauss-Bonnet theorem a disk without irregular interior vertex has
+// convex - concave = 4, so a disk with no concave corner, no pinch and no irregular interior vertex
+// has exactly four corners and is an m x n grid; `extract_grid()` then builds it.
+#ifndef QMP_INTERNAL_PATCH_ANALYSIS_H
+#define QMP_INTERNAL_PATCH_ANALYSIS_H
+
+#include <qmp/internal/Quad_topology.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+/// Stamped marks over vertices and halfedges, reused across regions without clearing.
+struct Analysis_scratch {
+  std::vector<unsigned> vertex_stamp, halfedge_stamp, face_stamp;
+  std::vector<int> vertex_count;
+  unsigned stamp = 0;
+
+  void reset(const Quad_topology& m) {
+    if (vertex_stamp.size() != static_cast<std::size_t>(m.number_of_vertices())) {
+      vertex_stamp.assign(m.number_of_vertices(), 0);
+      vertex_count.assign(m.number_of_vertices(), 0);
+      halfedge_stamp.assign(m.number_of_halfedges(), 0);
+      face_stamp.assign(m.number_of_faces(), 0);
+      stamp = 0;
+    }
+    if (++stamp == 0) {  // wrapped around: clear once every 2^32 regions
+      std::fill(vertex_stamp.begin(), vertex_stamp.end(), 0);
+      std::fill(halfedge_stamp.begin(), halfedge_stamp.end(), 0);
+      std::fill(face_stamp.begin(), face_stamp.end(), 0);
+      stamp = 1;
+    }
+  }
+};
+
+struct Region_shape {
+  int faces = 0;
+  int chi = 0;
+  int loops = 0;
+  int convex = 0;
+  int concave = 0;  // sum over concave fans of (faces in the fan - 2)
+  int pinches = 0;  // sum over boundary vertices of (occurrences - 1)
+  int irregular = 0;
+  int first_pinch = -1, first_concave = -1, first_irregular = -1;
+
+  /// Cuts still needed, topologically: 0 for a disk, 1 for an annulus, 2 for a torus...
+  int topological_defect() const {
+    if (loops == 0) return std::max(1, 2 - chi);
+    return std::max(0, 1 - chi);
+  }
+  /// A measure that every useful cut lowers; 0 exactly for a disk that is a grid.
+  int defect() const { return 4 * topological_defect() + pinches + concave + 4 * irregular; }
+  bool is_grid_disk() const { return defect() == 0; }
+
+  std::string describe() const {
+    std::ostringstream out;
+    if (loops == 0) {
+      out << "is a closed surface (Euler characteristic " << chi << ")";
+    } else if (topological_defect() > 0) {
+      out << "is not a disk (Euler characteristic " << chi << ", " << loops << " boundary loops)";
+    } else if (irregular > 0) {
+      out << "contains the extraordinary vertex " << first_irregular;
+    } else if (pinches > 0) {
+      out << "touches itself at vertex " << first_pinch;
+    } else if (concave > 0) {
+      out << "has a concave corner or a dangling path end at vertex " << first_concave;
+    } else {
+      out << "is a grid disk";
+    }
+    return out.str();
+  }
+};
+
+/// The shape of the region made of `faces`; `separates(h)` tells, for a halfedge h of a region
+/// face, whether its edge bounds the region.
+template <typename Separates>
+Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
+                            Analysis_scratch& s) {
+  s.reset(m);
+  Region_shape r;
+  r.faces = static_cast<int>(faces.size());
+  int interior_halfedges = 0, vertices = 0;
+  std::vector<int> boundary;  // boundary halfedges
+  for (int f : faces) {
+    const int h0 = m.face_halfedge[f];
+    int h = h0;
+    do {
+      const int v = m.target[h];
+      if (s.vertex_stamp[v] != s.stamp) {
+        s.vertex_stamp[v] = s.stamp;
+        s.vertex_count[v] = 0;
+        ++vertices;
+      }
+      if (separates(h)) {
+        boundary.push_back(h);
+        ++s.vertex_count[v];  // one boundary halfedge arrives at each fan of a boundary vertex
+      } else {
+        ++interior_halfedges;
+      }
+      h = m.next[h];
+    } while (h != h0);
+  }
+  int boundary_vertices = 0;
+  for (int h : boundary) {
+    const int v = m.target[h];
+    if (s.vertex_count[v] > 0) {
+      ++boundary_vertices;
+      if (s.vertex_count[v] > 1) {
+        r.pinches += s.vertex_count[v] - 1;
+        if (r.first_pinch == -1) r.first_pinch = v;
+      }
+      s.vertex_count[v] = -s.vertex_count[v];  // count each vertex once
+    }
+  }
+  // chi of the unpinched surface: each boundary halfedge is one edge and ends at one fan-vertex, so
+  // they cancel; what remains are the interior vertices and interior edges.
+  const int interior_vertices = vertices - boundary_vertices;
+  r.chi = interior_vertices - interior_halfedges / 2 + r.faces;
+  for (int f : faces) {
+    const int h0 = m.face_halfedge[f];
+    int h = h0;
+    do {
+      const int v = m.target[h];
+      if (s.vertex_count[v] == 0 && s.vertex_stamp[v] == s.stamp) {
+        s.vertex_count[v] = 1;  // visited
+        if (!m.is_regular_interior(v)) {
+          ++r.irregular;
+          if (r.first_irregular == -1) r.first_irregular = v;
+        }
+      }
+      h = m.next[h];
+    } while (h != h0);
+  }
+  // Boundary loops and fans.
+  for (int start : boundary) {
+    if (s.halfedge_stamp[start] == s.stamp) continue;
+    ++r.loops;
+    int h = start;
+    do {
+      s.halfedge_stamp[h] = s.stamp;
+      int g = m.next[h], fan = 1;
+      while (!separates(g)) {
+        g = m.next[g ^ 1];
+        ++fan;
+      }
+      if (fan == 1) ++r.convex;
+      if (fan >= 3) {
+        r.concave += fan - 2;
+        if (r.first_concave == -1) r.first_concave = m.target[h];
+      }
+      h = g;
+    } while (h != start);
+  }
+  return r;
+}
+
+/// An m x n grid of faces: face (i, j), 0 <= i < cols, 0 <= j < rows, has bottom halfedge
+/// `bottom[j * cols + i]` going from vertex (i, j) to vertex (i + 1, j); vertex (i, j),
+/// 0 <= i <= cols, 0 <= j <= rows, is `vertices[j * (cols + 1) + i]`. Rows and columns follow the
+/// region's orientation: (i, j) -> (i + 1, j) -> (i + 1, j + 1) is counter-clockwise.
+struct Grid {
+  int cols = 0, rows = 0;
+  std::vector<int> bottom;
+  std::vector<int> vertices;
+
+  int face_bottom(int i, int j) const { return bottom[static_cast<std::size_t>(j) * cols + i]; }
+  int vertex(int i, int j) const { return vertices[static_cast<std::size_t>(j) * (cols + 1) + i]; }
+};
+
+/// Builds the grid of the region made of `faces` (a region as in `analyse_region()`), starting at
+/// its corner of smallest vertex index. Returns false with a reason if the region is not an m x n
+/// grid of distinct faces and vertices with regular interior vertices.
+template <typename Separates>
+bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
+                  Analysis_scratch& s, Grid& grid, std::string& why) {
+  s.reset(m);
+  auto prev = [&](int h) { return m.next[m.next[m.next[h]]]; };
+  auto top = [&](int h) { return m.next[m.next[h]]; };
+  for (int f : faces) s.face_stamp[f] = s.stamp;
+  // corner: a halfedge whose edge and the previous one both bound the region
+  int corner = -1;
+  for (int f : faces) {
+    int h = m.face_halfedge[f];
+    for (int k = 0; k < 4; ++k, h = m.next[h])
+      if (separates(h) && separates(prev(h)) && (corner == -1 || m.source(h) < m.source(corner))) corner = h;
+  }
+  if (corner == -1) {
+    why = "has no corner";
+    return false;
+  }
+  grid = Grid();
+  int row_start = corner;
+  for (int j = 0;; ++j) {
+    int h = row_start, i = 0;
+    for (;;) {
+      const int f = m.face[h];
+      if (f == Quad_topology::null || s.face_stamp[f] != s.stamp) {
+        why = "is not a grid: a row leaves the patch";
+        return false;
+      }
+      s.face_stamp[f] = s.stamp - 1;  // visited (stamps only grow, so this is never current)
+      grid.bottom.push_back(h);
+      ++i;
+      if (grid.bottom.size() > faces.size()) {
+        why = "is not a grid: its rows overlap";
+        return false;
+      }
+      const int right = m.next[h];
+      if (separates(right)) break;
+      h = m.next[right ^ 1];
+    }
+    if (j == 0) {
+      grid.cols = i;
+    } else if (i != grid.cols) {
+      std::ostringstream out;
+      out << "is not a grid: row " << j << " has " << i << " faces, row 0 has " << grid.cols;
+      why = out.str();
+      return false;
+    }
+    const int up = top(row_start);
+    if (separates(up)) {
+      grid.rows = j + 1;
+      break;
+    }
+    row_start = up ^ 1;
+  }
+  if (grid.bottom.size() != faces.size()) {
+    std::ostringstream out;
+    out << "is not a grid: its " << grid.cols << " x " << grid.rows << " grid covers " << grid.bottom.size()
+        << " of its " << faces.size() << " faces";
+    why = out.str();
+    return false;
+  }
+  const int M = grid.cols, N = grid.rows;
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < M; ++i) {
+      const int h = grid.face_bottom(i, j);
+      if (separates(h) != (j == 0) || separates(top(h)) != (j == N - 1) || separates(prev(h)) != (i == 0) ||
+          separates(m.next[h]) != (i == M - 1) || (j > 0 && h != (top(grid.face_bottom(i, j - 1)) ^ 1))) {
+        std::ostringstream out;
+        out << "is not a grid: face " << m.face[h] << " at (" << i << ", " << j << ") of the " << M << " x " << N
+            << " grid has inconsistent neighbours";
+        why = out.str();
+        return false;
+      }
+    }
+  grid.vertices.assign(static_cast<std::size_t>(M + 1) * (N + 1), -1);
+  for (int j = 0; j < N; ++j)
+    for (int i = 0; i < M; ++i) {
+      const int h = grid.face_bottom(i, j);
+      grid.vertices[static_cast<std::size_t>(j) * (M + 1) + i] = m.source(h);
+      if (i == M - 1) grid.vertices[static_cast<std::size_t>(j) * (M + 1) + M] = m.target[h];
+      if (j == N - 1) {
+        grid.vertices[static_cast<std::size_t>(N) * (M + 1) + i] = m.target[top(h)];
+        if (i == M - 1) grid.vertices[static_cast<std::size_t>(N) * (M + 1) + M] = m.source(top(h));
+      }
+    }
+  for (int j = 0; j <= N; ++j)
+    for (int i = 0; i <= M; ++i) {
+      const int v = grid.vertex(i, j);
+      if (s.vertex_stamp[v] == s.stamp) {
+        std::ostringstream out;
+        out << "touches itself at vertex " << v;
+        why = out.str();
+        return false;
+      }
+      s.vertex_stamp[v] = s.stamp;
+      if (i > 0 && i < M && j > 0 && j < N && !m.is_regular_interior(v)) {
+        std::ostringstream out;
+        out << "contains the extraordinary vertex " << v;
+        why = out.str();
+        return false;
+      }
+    }
+  return true;
+}
+
+/// Labels the faces of `m` into regions: maximal sets of faces connected across edges that do not
+/// separate. `separates_edge(e)` is called for non-border edges. Regions are numbered in the order
+/// of their smallest face. Returns the number of regions.
+template <typename SeparatesEdge>
+int label_regions(const Quad_topology& m, const SeparatesEdge& separates_edge, std::vector<int>& region) {
+  region.assign(m.number_of_faces(), -1);
+  int count = 0;
+  std::vector<int> stack;
+  for (int f0 = 0; f0 < m.number_of_faces(); ++f0) {
+    if (region[f0] != -1) continue;
+    region[f0] = count;
+    stack.push_back(f0);
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      const int h0 = m.face_halfedge[f];
+      int h = h0;
+      do {
+        const int g = m.face[h ^ 1];
+        if (g != Quad_topology::null && region[g] == -1 && !separates_edge(Quad_topology::edge(h))) {
+          region[g] = count;
+          stack.push_back(g);
+        }
+        h = m.next[h];
+      } while (h != h0);
+    }
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_PATCH_ANALYSIS_H

@@ -1,0 +1,125 @@
+// A compact, index-based copy of the connectivity of a quad mesh.
+//
+// Tracing visits every traced edge once and the partition stages flood faces many times; reading
+// the connectivity through the `FaceGraph` interface (descriptors, property maps, circulators)
+// costs several times more than reading contiguous arrays, and the cost matters on meshes of
+// millions of quads. So every stage works on this structure, built once from any `FaceGraph`, and
+// results are written back through the caller's property maps with the descriptor tables kept here.
+//
+// Halfedges are numbered 2e and 2e+1 for the edge numbered e: the opposite of h is h ^ 1 and its
+// edge is h / 2.
+#ifndef QMP_INTERNAL_QUAD_TOPOLOGY_H
+#define QMP_INTERNAL_QUAD_TOPOLOGY_H
+
+#include <CGAL/boost/graph/helpers.h>
+#include <CGAL/boost/graph/iterator.h>
+#include <boost/graph/graph_traits.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+struct Quad_topology {
+  static constexpr int null = -1;
+
+  // halfedges
+  std::vector<int> next;    // next halfedge in the same face (or along the border)
+  std::vector<int> target;  // vertex the halfedge points to
+  std::vector<int> face;    // incident face, `null` on the border
+  // vertices
+  std::vector<int> out;         // one outgoing halfedge, `null` for an isolated vertex
+  std::vector<int> valence;     // number of incident edges
+  std::vector<char> on_border;  // incident to a border halfedge
+  // faces
+  std::vector<int> face_halfedge;
+
+  int number_of_vertices() const { return static_cast<int>(out.size()); }
+  int number_of_faces() const { return static_cast<int>(face_halfedge.size()); }
+  int number_of_halfedges() const { return static_cast<int>(next.size()); }
+  int number_of_edges() const { return number_of_halfedges() / 2; }
+
+  static int opposite(int h) { return h ^ 1; }
+  static int edge(int h) { return h >> 1; }
+  int source(int h) const { return target[h ^ 1]; }
+  bool is_border_halfedge(int h) const { return face[h] == null; }
+  bool is_border_edge(int e) const { return face[2 * e] == null || face[2 * e + 1] == null; }
+
+  /// The outgoing halfedge that follows the outgoing halfedge `h` around its source.
+  int next_around_source(int h) const { return next[h ^ 1]; }
+
+  /// Interior vertex of valence 4: the only vertices a straight path passes through.
+  bool is_regular_interior(int v) const { return valence[v] == 4 && !on_border[v]; }
+
+  /// Extraordinary vertex: interior of valence != 4, or border vertex of valence >= 4.
+  bool is_extraordinary(int v) const {
+    if (out[v] == null) return false;  // isolated vertices are no part of the quad mesh
+    return on_border[v] ? valence[v] >= 4 : valence[v] != 4;
+  }
+
+  /// The straight continuation of a path arriving along `h` at a regular interior vertex: the
+  /// outgoing halfedge that shares no face with `h`.
+  /// Around the vertex the outgoing halfedges are opposite(h), next(h), next(opposite(next(h))),
+  /// ...: the straight one is two steps from opposite(h).
+  int straight(int h) const { return next[next[h] ^ 1]; }
+};
+
+/// Copies the connectivity of `g`. `vertex_index` and `face_index` give the numbering of vertices
+/// and faces (an index map initialised on `g`); edges are numbered in the order of `edges(g)`.
+/// `halfedge_descriptors` receives, for each halfedge number, the descriptor in `g`.
+template <typename FaceGraph, typename VertexIndexMap, typename FaceIndexMap, typename HalfedgeIndexMap>
+Quad_topology build_quad_topology(
+    const FaceGraph& g, VertexIndexMap vertex_index, FaceIndexMap face_index, HalfedgeIndexMap halfedge_index,
+    std::vector<typename boost::graph_traits<FaceGraph>::halfedge_descriptor>& halfedge_descriptors) {
+  using GT = boost::graph_traits<FaceGraph>;
+  Quad_topology t;
+  const std::size_t nv = num_vertices(g), nf = num_faces(g), ne = num_edges(g);
+  t.next.assign(2 * ne, Quad_topology::null);
+  t.target.assign(2 * ne, Quad_topology::null);
+  t.face.assign(2 * ne, Quad_topology::null);
+  t.out.assign(nv, Quad_topology::null);
+  t.valence.assign(nv, 0);
+  t.on_border.assign(nv, 0);
+  t.face_halfedge.assign(nf, Quad_topology::null);
+  halfedge_descriptors.assign(2 * ne, typename GT::halfedge_descriptor());
+
+  // our number of each halfedge, indexed by the graph's own halfedge index
+  std::vector<int> number(num_halfedges(g), Quad_topology::null);
+  int e = 0;
+  for (typename GT::edge_descriptor ed : edges(g)) {
+    const typename GT::halfedge_descriptor h = halfedge(ed, g), o = opposite(h, g);
+    number[get(halfedge_index, h)] = 2 * e;
+    number[get(halfedge_index, o)] = 2 * e + 1;
+    halfedge_descriptors[2 * e] = h;
+    halfedge_descriptors[2 * e + 1] = o;
+    ++e;
+  }
+  for (int h = 0; h < 2 * static_cast<int>(ne); ++h) {
+    const typename GT::halfedge_descriptor hd = halfedge_descriptors[h];
+    t.next[h] = number[get(halfedge_index, next(hd, g))];
+    const int v = static_cast<int>(get(vertex_index, target(hd, g)));
+    t.target[h] = v;
+    const typename GT::face_descriptor fd = face(hd, g);
+    if (fd != GT::null_face()) {
+      const int f = static_cast<int>(get(face_index, fd));
+      t.face[h] = f;
+      if (t.face_halfedge[f] == Quad_topology::null) t.face_halfedge[f] = h;
+    }
+    ++t.valence[v];  // each edge counted once at each end, through the halfedge pointing there
+  }
+  for (int h = 0; h < 2 * static_cast<int>(ne); ++h) {
+    const int s = t.target[h ^ 1];
+    if (t.out[s] == Quad_topology::null) t.out[s] = h;
+    if (t.face[h] == Quad_topology::null) {
+      t.on_border[t.target[h]] = 1;
+      t.on_border[s] = 1;
+    }
+  }
+  return t;
+}
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_QUAD_TOPOLOGY_H

@@ -1,0 +1,57 @@
+// One call: a quad mesh in, a face -> patch map out.
+#ifndef QMP_PARTITION_QUAD_MESH_H
+#define QMP_PARTITION_QUAD_MESH_H
+
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/parameters.h>
+
+#include <CGAL/boost/graph/named_params_helper.h>
+
+namespace qmp {
+
+/// Partitions the quad mesh `g` into structured patches (m x n grids of quads, no extraordinary
+/// vertex inside, T-junctions allowed) and writes the patch of each face into `face_patch`, as
+/// `CGAL::Polygon_mesh_processing::connected_components()` does. Patches are numbered from 0 in
+/// the order of their first face.
+///
+/// \tparam FacePatchMap a writable face property map with an integer value type
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{method} `qmp::Method::mcg` (default): the motorcycle graph \cgalParamNEnd
+///   \cgalParamNBegin{cut_non_disk_regions} `true` (default): cut the regions that the tracing leaves
+///     as annuli, tori or pinched disks; with `false` such regions are returned as they are and the
+///     partition may not be structured \cgalParamNEnd
+///   \cgalParamNBegin{edge_is_constrained_map} a writable edge property map with value type `bool`,
+///     set to `true` on the edges of the paths (the patch boundaries inside the mesh) \cgalParamNEnd
+///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
+///   \cgalParamNBegin{geom_traits} a model of `Kernel` (default: the kernel of the point type) \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the counts of the partition (patches, T-junctions, ...).
+/// \throws Invalid_mesh_error if `g` is not a valid quad mesh (see `validate_quad_mesh()`).
+template <typename FaceGraph, typename FacePatchMap, typename NamedParameters = parameters::Default_named_parameters>
+Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_patch,
+                                         const NamedParameters& np = parameters::default_values()) {
+  using CGAL::parameters::choose_parameter;
+  using CGAL::parameters::get_parameter;
+  using VPM = typename CGAL::GetVertexPointMap<FaceGraph, NamedParameters>::const_type;
+  using Traits = typename CGAL::GetGeomTraits<FaceGraph, NamedParameters>::type;
+
+  const Method method = choose_parameter(get_parameter(np, internal_np::method), Method::mcg);
+  const bool cut = choose_parameter(get_parameter(np, internal_np::cut_non_disk_regions), true);
+  (void)method;  // the motorcycle graph is the only method so far
+
+  Motorcycle_graph<FaceGraph, VPM, Traits> mg(g, np);
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  if (cut) mg.cut_non_disk_regions();
+  mg.output_partition(face_patch);
+  if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, CGAL::internal_np::edge_is_constrained_t>::value) {
+    mg.output_constrained_edges(get_parameter(np, CGAL::internal_np::edge_is_constrained));
+  }
+  return mg.statistics();
+}
+
+}  // namespace qmp
+
+#endif  // QMP_PARTITION_QUAD_MESH_H

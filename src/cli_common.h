@@ -1,0 +1,87 @@
+// Pieces shared by the subcommands of the qmp tool.
+#ifndef QMP_CLI_COMMON_H
+#define QMP_CLI_COMMON_H
+
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/path_cost.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/Color.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <chrono>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qmp_cli {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+
+constexpr int exit_input_error = 1;      // unreadable or invalid input
+constexpr int exit_usage_error = 2;      // bad command line
+constexpr int exit_algorithm_error = 3;  // no valid partition could be made (never seen)
+
+struct Usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Writes through a temporary file next to the target; `commit()` renames it into place, and an
+/// uncommitted file is removed, so that a failing run leaves nothing partial.
+class Staged_file {
+ public:
+  explicit Staged_file(std::string target);
+  Staged_file(Staged_file&& other) noexcept;
+  Staged_file(const Staged_file&) = delete;
+  Staged_file& operator=(const Staged_file&) = delete;
+  ~Staged_file();
+  const std::string& temporary() const { return temporary_; }
+  void commit();
+
+ private:
+  std::string target_, temporary_;
+  bool done_ = false;
+};
+
+/// A colour per patch id, neighbouring ids far apart.
+CGAL::IO::Color patch_colour(std::size_t patch);
+
+/// The options of `qmp partition` that other subcommands (which partition first) share.
+struct Partition_options {
+  std::string method = "mcg";
+};
+
+/// Reads the partition option at `args[i]` (advancing `i` past its value); false if `args[i]` is
+/// not one. \throws Usage_error for a bad value.
+bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options);
+
+/// The help text of the partition options.
+extern const char* const partition_options_help;
+
+/// A partition of the mesh read from a file, checked by `qmp::internal::check_partition()`.
+struct Partition_outcome {
+  Mesh mesh;
+  std::vector<int> face_patch;                      // by face index (the file's order)
+  std::vector<qmp::internal::Path_record> paths;    // vertex indices in the file's order
+  qmp::Partition_statistics statistics;
+  std::size_t border_edges = 0;
+  std::vector<double> path_costs;
+  double cost = 0;  // G_W
+  qmp::Path_cost_parameters cost_parameters;
+  std::vector<std::pair<std::string, double>> timings_ms;  // by stage, in order
+};
+
+/// Reads `input`, partitions it and checks the result.
+/// \throws qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition
+/// could be made (the partition is checked before it is returned).
+Partition_outcome compute_partition(const std::string& input, const Partition_options& options);
+
+}  // namespace qmp_cli
+
+#endif  // QMP_CLI_COMMON_H

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+# One test executable: every test file is a heavy CGAL translation unit, and each costs ~30 s.
+file(GLOB QMP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(NOT TARGET qmp::bspline)
+  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline")
+endif()
+add_executable(qmp_tests ${QMP_TEST_SOURCES})
+target_link_libraries(qmp_tests PRIVATE qmp::qmp GTest::gtest GTest::gtest_main)
+if(TARGET qmp::bspline)
+  target_link_libraries(qmp_tests PRIVATE qmp::bspline)
+endif()
+target_compile_definitions(qmp_tests PRIVATE
+  QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QMP_CLI="$<TARGET_FILE:qmp_cli>")
+include(GoogleTest)
+gtest_discover_tests(qmp_tests DISCOVERY_TIMEOUT 120)
