@@ -55,7 +55,7 @@ qmp example NAME
     bracket   an L-shaped bracket with a hole through its base: sharp feature curves,
               extraordinary vertices of valence 3, 5 and 6, genus 1 (1312 quads)
     torus     a torus grid without any extraordinary vertex: the motorcycle graph alone leaves
-              it uncut, qmp cuts it into one rectangle (768 quads)
+              it uncut, qmp cuts it into rectangles (768 quads)
     cylinder  an open cylinder grid without any extraordinary vertex (384 quads)
 
 Example:

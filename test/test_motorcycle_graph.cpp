@@ -1,14 +1,329 @@
+// The motorcycle graph: hand-checked counts, the tracing rules, canonicity, refinement invariance,
+// cuts of regions that are not disks.
 #include "test_support.h"
 
+#include <qmp/IO/read_quad_mesh.h>
+
 #include <qmp/generators.h>
+#include <qmp/partition_quad_mesh.h>
+
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/boost/graph/graph_traits_Polyhedron_3.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/Aff_transformation_3.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
 
 using namespace qmp_test;
 
+namespace {
+
+// The end reason and length of the path from `seed` whose second vertex is at `towards`.
+template <typename MG>
+const qmp::internal::Path_record* path_from(const MG& mg, const Point& seed, const Point& towards) {
+  for (const auto& p : mg.tracing_state().paths)
+    if (p.vertices.size() > 1 && mg.point(p.vertices[0]) == seed && mg.point(p.vertices[1]) == towards) return &p;
+  return nullptr;
+}
+
+// A copy of `m` with vertices and faces in a random order and each face starting at a random corner.
+Mesh shuffled(const Mesh& m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<std::size_t> order(num_vertices(m)), position(num_vertices(m));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<Point> points;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    position[order[i]] = i;
+    points.push_back(m.point(Mesh::Vertex_index(static_cast<Mesh::size_type>(order[i]))));
+  }
+  std::vector<std::vector<std::size_t>> quads;
+  for (Mesh::Face_index f : m.faces()) {
+    quads.emplace_back();
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) quads.back().push_back(position[v]);
+    std::rotate(quads.back().begin(), quads.back().begin() + static_cast<long>(rng() % 4), quads.back().end());
+  }
+  std::shuffle(quads.begin(), quads.end(), rng);
+  Mesh out;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, out);
+  return out;
+}
+
+std::vector<std::array<int, 3>> l_voxels() { return {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}; }
+
+}  // namespace
+
 TEST(MotorcycleGraph, SubdividedCubeHasSixPatches) {
+  for (int k : {1, 2, 3, 4, 7}) {
+    Mesh m;
+    qmp::make_polycube(m, {{0, 0, 0}}, k);
+    const qmp::Partition_statistics s = run_mcg(m);
+    EXPECT_EQ(s.patches, 6u) << "k = " << k;
+    EXPECT_EQ(s.t_junctions, 0u);
+    EXPECT_EQ(s.plus_junctions, 0u);
+    EXPECT_EQ(s.extraordinary_vertices, 8u);
+    EXPECT_EQ(s.traced_edges, static_cast<std::size_t>(12 * k)) << "every cube edge, once";
+    EXPECT_EQ(s.cut_paths, 0u);
+  }
+}
+
+TEST(MotorcycleGraph, HeadOnMeetingInsideAnEdgeGivesTheEdgeToOnePath) {
+  // k = 3: the particles from the two ends of each cube edge meet inside its middle edge
   Mesh m;
-  qmp::make_polycube(m, {{0, 0, 0}}, 4);
-  const qmp::Partition_statistics s = run_mcg(m);
-  EXPECT_EQ(s.patches, 6u);
+  qmp::make_polycube(m, {{0, 0, 0}}, 3);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  EXPECT_EQ(mg.add_extraordinary_seeds(), 24u);
+  mg.trace();
+  EXPECT_TRUE(is_valid(mg, m));
+  ASSERT_EQ(mg.number_of_paths(), 24u);
+  std::size_t lengths[3] = {0, 0, 0};
+  for (const auto& p : mg.tracing_state().paths) {
+    EXPECT_EQ(p.end, qmp::Path_end::collision);
+    ASSERT_GE(p.number_of_edges(), 1u);
+    ASSERT_LE(p.number_of_edges(), 2u);
+    ++lengths[p.number_of_edges()];
+  }
+  EXPECT_EQ(lengths[1], 12u);  // one per cube edge lost the middle edge
+  EXPECT_EQ(lengths[2], 12u);  // and the other kept it
+}
+
+TEST(MotorcycleGraph, BorderExtraordinaryVertexOfAnLShapedPlate) {
+  // the reentrant corner is a border vertex of valence 4: two particles, straight to the border
+  Mesh m;
+  make_planar_cells(m, {{0, 0}, {1, 0}, {0, 1}}, 4);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  EXPECT_EQ(mg.add_extraordinary_seeds(), 2u);
+  mg.trace();
+  mg.cut_non_disk_regions();
+  EXPECT_TRUE(is_valid(mg, m));
+  const qmp::Partition_statistics s = mg.statistics();
+  EXPECT_EQ(s.extraordinary_vertices, 1u);
+  EXPECT_EQ(s.patches, 3u);
   EXPECT_EQ(s.t_junctions, 0u);
-  EXPECT_EQ(s.extraordinary_vertices, 8u);
+  for (const auto& p : mg.tracing_state().paths) {
+    EXPECT_EQ(p.end, qmp::Path_end::boundary);
+    EXPECT_EQ(p.number_of_edges(), 4u);
+  }
+}
+
+TEST(MotorcycleGraph, RightHandRuleDecidesPerpendicularArrivals) {
+  // A staircase: cells (0..2, 0), (0..1, 1), (0, 2). The reentrant corners (2,1) and (1,2) send
+  // particles that reach (1,1) at the same time, from the east and from the north. In the face
+  // north-east of (1,1), counter-clockwise, the north neighbour precedes (1,1) and the east one
+  // follows: the particle from the north goes on, the one from the east stops.
+  const int k = 3;
+  Mesh m;
+  make_planar_cells(m, {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {0, 2}}, k);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  EXPECT_TRUE(is_valid(mg, m));
+  const double d = 1.0 / k;
+  const auto* from_east = path_from(mg, Point(2, 1, 0), Point(2 - d, 1, 0));
+  const auto* from_north = path_from(mg, Point(1, 2, 0), Point(1, 2 - d, 0));
+  ASSERT_NE(from_east, nullptr);
+  ASSERT_NE(from_north, nullptr);
+  EXPECT_EQ(from_east->end, qmp::Path_end::t_junction);
+  EXPECT_EQ(mg.point(from_east->last()), Point(1, 1, 0));
+  EXPECT_EQ(from_north->end, qmp::Path_end::boundary);
+  EXPECT_EQ(mg.point(from_north->last()), Point(1, 0, 0));
+  const qmp::Partition_statistics s = mg.statistics();
+  EXPECT_EQ(s.patches, 5u);
+  EXPECT_EQ(s.t_junctions, 1u);
+
+  // The mirror image (x -> -x, faces reversed to keep them consistent) swaps the roles: there the
+  // image of the eastern particle precedes the vertex in the shared face and goes on.
+  Mesh mirrored;
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> quads;
+  for (Mesh::Vertex_index v : m.vertices()) points.emplace_back(-m.point(v).x(), m.point(v).y(), 0);
+  for (Mesh::Face_index f : m.faces()) {
+    quads.emplace_back();
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) quads.back().push_back(v);
+    std::reverse(quads.back().begin(), quads.back().end());
+  }
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mirrored);
+  qmp::Motorcycle_graph<Mesh> mm(mirrored);
+  mm.add_extraordinary_seeds();
+  mm.trace();
+  EXPECT_TRUE(is_valid(mm, mirrored));
+  const auto* image_of_east = path_from(mm, Point(-2, 1, 0), Point(-2 + d, 1, 0));
+  const auto* image_of_north = path_from(mm, Point(-1, 2, 0), Point(-1, 2 - d, 0));
+  ASSERT_NE(image_of_east, nullptr);
+  ASSERT_NE(image_of_north, nullptr);
+  // In the mirror, the face at (-1,1) containing both edges lists them the other way round.
+  EXPECT_EQ(image_of_east->end, qmp::Path_end::boundary);
+  EXPECT_EQ(mm.point(image_of_east->last()), Point(0, 1, 0));
+  EXPECT_EQ(image_of_north->end, qmp::Path_end::t_junction);
+  EXPECT_EQ(mm.statistics().patches, 5u);
+}
+
+TEST(MotorcycleGraph, LShapedPolycubeHasValenceFiveVertices) {
+  // Footprint L of three unit squares, height one. 10 convex corners (valence 3) and, at the ends
+  // of the reentrant vertical edge, 2 vertices of valence 5. The particles that cross the top and
+  // bottom faces from the valence-5 vertices reach the outer polycube edges at the same time as
+  // the two particles running along those edges: three arrivals, all stop (4 T-junctions).
+  // Patches: 3 on top, 3 below, one per side of the footprint (6).
+  Mesh m;
+  qmp::make_polycube(m, l_voxels(), 4);
+  int valence5 = 0, valence3 = 0;
+  for (Mesh::Vertex_index v : m.vertices()) {
+    valence5 += degree(v, m) == 5;
+    valence3 += degree(v, m) == 3;
+  }
+  EXPECT_EQ(valence3, 10);
+  EXPECT_EQ(valence5, 2);
+  const qmp::Partition_statistics s = run_mcg(m);
+  EXPECT_EQ(s.extraordinary_vertices, 12u);
+  EXPECT_EQ(s.patches, 12u);
+  EXPECT_EQ(s.t_junctions, 4u);
+  EXPECT_EQ(s.cut_paths, 0u);
+}
+
+TEST(MotorcycleGraph, BracketIsPartitioned) {
+  Mesh m;
+  qmp::make_bracket(m);
+  EXPECT_EQ(num_faces(m), 1312u);
+  std::map<std::size_t, int> valences;
+  for (Mesh::Vertex_index v : m.vertices())
+    if (degree(v, m) != 4) ++valences[degree(v, m)];
+  EXPECT_GT(valences[3], 0);
+  EXPECT_GT(valences[5], 0);
+  const qmp::Partition_statistics s = run_mcg(m);
+  EXPECT_EQ(s.extraordinary_vertices, 28u);
+  EXPECT_GT(s.patches, 6u);
+}
+
+TEST(MotorcycleGraph, CanonicalUnderRelabelling) {
+  std::vector<Mesh> meshes(3);
+  qmp::make_bracket(meshes[0]);
+  qmp::make_polycube(meshes[1], l_voxels(), 3);
+  make_planar_cells(meshes[2], {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {0, 2}}, 5);
+  if (!shared_meshes().empty()) {
+    for (const char* f : {"paper/fandisk.off", "stress/eight.off", "boundary/aquadom.obj"}) {
+      meshes.emplace_back();
+      qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
+    }
+  }
+  for (const Mesh& m : meshes) {
+    qmp::Motorcycle_graph<Mesh> reference(m);
+    reference.add_extraordinary_seeds();
+    reference.trace();
+    const auto expected = traced_edges(reference);
+    const qmp::Partition_statistics expected_stats = reference.statistics();
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const Mesh s = shuffled(m, seed);
+      qmp::Motorcycle_graph<Mesh> mg(s);
+      mg.add_extraordinary_seeds();
+      mg.trace();
+      EXPECT_EQ(traced_edges(mg), expected) << "seed " << seed << ", " << num_faces(m) << " faces";
+      EXPECT_EQ(mg.statistics().patches, expected_stats.patches);
+      EXPECT_EQ(mg.statistics().t_junctions, expected_stats.t_junctions);
+      mg.cut_non_disk_regions();
+      EXPECT_TRUE(is_valid(mg, s));
+    }
+  }
+}
+
+TEST(MotorcycleGraph, RefinementGivesTheRefinedGraph) {
+  std::vector<Mesh> meshes(3);
+  qmp::make_bracket(meshes[0], 2);
+  qmp::make_polycube(meshes[1], l_voxels(), 3);
+  qmp::make_polycube(meshes[2], {{0, 0, 0}}, 3);
+  if (!shared_meshes().empty()) {
+    for (const char* f : {"paper/fandisk.off", "paper/botijo.obj", "cad/part_qf.obj"}) {
+      meshes.emplace_back();
+      qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
+    }
+  }
+  for (Mesh& m : meshes) {
+    const qmp::Partition_statistics coarse = run_mcg(m, false);
+    qmp::refine_quad_mesh(m, 1);
+    const qmp::Partition_statistics fine = run_mcg(m, false);
+    EXPECT_EQ(fine.patches, coarse.patches) << num_faces(m) << " faces after refinement";
+    EXPECT_EQ(fine.t_junctions, coarse.t_junctions);
+    EXPECT_EQ(fine.traced_edges, 2 * coarse.traced_edges);
+  }
+}
+
+TEST(MotorcycleGraph, TorusWithoutExtraordinaryVertexIsCutIntoRectangles) {
+  // A loop leaves an annulus; a patch must not touch itself, so the greedy cuts end with two loops
+  // around and a line across each of the two annuli: four rectangles.
+  Mesh m;
+  qmp::make_torus(m, 24, 10);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  EXPECT_EQ(mg.add_extraordinary_seeds(), 0u);
+  mg.trace();
+  EXPECT_FALSE(is_valid(mg, m)) << "a closed torus is no disk";
+  mg.cut_non_disk_regions();
+  EXPECT_TRUE(is_valid(mg, m));
+  const qmp::Partition_statistics s = mg.statistics();
+  EXPECT_EQ(s.patches, 4u);
+  EXPECT_EQ(s.traced_edges, 2 * 24u + 2 * 10u);
+  EXPECT_EQ(s.cut_paths, s.paths);
+  for (const auto& p : mg.tracing_state().paths) EXPECT_EQ(p.kind, qmp::Path_kind::cut);
+}
+
+TEST(MotorcycleGraph, CylinderWithoutExtraordinaryVertexIsCutTwice) {
+  // One line across leaves a patch touching itself along the line: two lines make two rectangles.
+  Mesh m;
+  qmp::make_cylinder(m, 16, 5);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  EXPECT_EQ(mg.add_extraordinary_seeds(), 0u);
+  mg.trace();
+  mg.cut_non_disk_regions();
+  EXPECT_TRUE(is_valid(mg, m));
+  const qmp::Partition_statistics s = mg.statistics();
+  EXPECT_EQ(s.patches, 2u);
+  EXPECT_EQ(s.traced_edges, 10u) << "two lines from border to border";
+}
+
+TEST(MotorcycleGraph, PlanarGridIsOnePatch) {
+  Mesh m;
+  CGAL::make_grid(7, 4, m, false);
+  const qmp::Partition_statistics s = run_mcg(m);
+  EXPECT_EQ(s.patches, 1u);
+  EXPECT_EQ(s.paths, 0u);
+}
+
+TEST(MotorcycleGraph, PolyhedronGivesTheSameResultAsSurfaceMesh) {
+  using Polyhedron = CGAL::Polyhedron_3<Kernel>;
+  Mesh m;
+  qmp::make_bracket(m);
+  Polyhedron p;
+  CGAL::copy_face_graph(m, p);
+  const qmp::Partition_statistics a = run_mcg(m), b = run_mcg(p);
+  EXPECT_EQ(a.patches, b.patches);
+  EXPECT_EQ(a.t_junctions, b.t_junctions);
+  EXPECT_EQ(a.traced_edges, b.traced_edges);
+}
+
+TEST(MotorcycleGraph, OneCallFunctionWritesTheCallersMaps) {
+  Mesh m;
+  qmp::make_bracket(m);
+  auto patch = m.add_property_map<Mesh::Face_index, std::size_t>("f:patch", 0).first;
+  auto constrained = m.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
+  const qmp::Partition_statistics s =
+      qmp::partition_quad_mesh(m, patch, qmp::parameters::method(qmp::Method::mcg).edge_is_constrained_map(constrained));
+  EXPECT_TRUE(qmp::is_structured_partition(m, patch));
+  std::size_t max_patch = 0, constrained_edges = 0;
+  for (Mesh::Face_index f : m.faces()) max_patch = std::max(max_patch, patch[f]);
+  for (Mesh::Edge_index e : m.edges()) constrained_edges += constrained[e];
+  EXPECT_EQ(max_patch + 1, s.patches);
+  EXPECT_EQ(constrained_edges, s.traced_edges);
+  // CGAL's own packs work too
+  const qmp::Partition_statistics t = qmp::partition_quad_mesh(m, patch, CGAL::parameters::geom_traits(Kernel()));
+  EXPECT_EQ(t.patches, s.patches);
+}
+
+TEST(MotorcycleGraph, WithoutCutsTheCheckerReportsTheAnnulus) {
+  Mesh m;
+  qmp::make_cylinder(m, 12, 4);
+  auto patch = m.add_property_map<Mesh::Face_index, int>("f:patch", 0).first;
+  qmp::partition_quad_mesh(m, patch, qmp::parameters::cut_non_disk_regions(false));
+  const qmp::Partition_check c = qmp::check_structured_partition(m, patch);
+  EXPECT_FALSE(c.valid);
+  EXPECT_NE(c.message.find("not a disk"), std::string::npos) << c.message;
 }

@@ -11,7 +11,11 @@
 #include <boost/property_map/function_property_map.hpp>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,6 +56,44 @@ qmp::Partition_statistics run_mcg(const FaceGraph& g, bool cut = true) {
     EXPECT_TRUE(is_valid(mg, g));
   }
   return mg.statistics();
+}
+
+/// A planar quad mesh (z = 0, normal +z) made of unit cells (given by their integer lower-left
+/// corners), each split into k x k quads. Cells must meet along edges, not at corners only.
+inline void make_planar_cells(Mesh& mesh, const std::vector<std::array<int, 2>>& cells, int k) {
+  std::map<std::array<int, 2>, Mesh::Vertex_index> index;
+  mesh.clear();
+  auto vertex = [&](int x, int y) {
+    auto it = index.find({x, y});
+    if (it != index.end()) return it->second;
+    const Mesh::Vertex_index v = mesh.add_vertex(Point(double(x) / k, double(y) / k, 0));
+    index.emplace(std::array<int, 2>{x, y}, v);
+    return v;
+  };
+  std::vector<std::array<Mesh::Vertex_index, 4>> quads;
+  for (const auto& c : cells)
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        const int x = c[0] * k + i, y = c[1] * k + j;
+        quads.push_back({vertex(x, y), vertex(x + 1, y), vertex(x + 1, y + 1), vertex(x, y + 1)});
+      }
+  for (const auto& q : quads) {
+    const Mesh::Face_index f = mesh.add_face(q[0], q[1], q[2], q[3]);
+    if (f == Mesh::null_face()) throw std::logic_error("make_planar_cells: non-manifold cells");
+  }
+}
+
+/// The set of traced edges, as pairs of points: what canonicity compares.
+template <typename MG>
+std::set<std::pair<Point, Point>> traced_edges(const MG& mg) {
+  std::set<std::pair<Point, Point>> result;
+  for (const auto& p : mg.tracing_state().paths)
+    for (std::size_t k = 1; k < p.vertices.size(); ++k) {
+      Point a = mg.point(p.vertices[k - 1]), b = mg.point(p.vertices[k]);
+      if (b < a) std::swap(a, b);
+      result.emplace(a, b);
+    }
+  return result;
 }
 
 }  // namespace qmp_test

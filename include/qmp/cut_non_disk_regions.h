@@ -9,9 +9,11 @@
 //
 // Greedy: for a bad region, candidate cuts are tried in a canonical order (first the lines through
 // the vertices where the region touches itself or turns concave, then every interior vertex by
-// lexicographic order of its point, along each of its two lines); the first cut that lowers the
-// region's defect (`internal::Region_shape::defect()`) is kept, the others are undone. An annulus
-// without corners is cut by one line across it, a torus by two.
+// lexicographic order of its point, along each of its two lines, then single lines into the region
+// from its boundary); the first cut that lowers the region's defect
+// (`internal::Region_shape::defect()`: topology first, then the vertices where the region touches
+// itself) is kept, the others are undone. A cylinder needs two lines across (one leaves a patch
+// touching itself along the line), a torus a loop and then lines across.
 #ifndef QMP_CUT_NON_DISK_REGIONS_H
 #define QMP_CUT_NON_DISK_REGIONS_H
 
@@ -138,27 +140,41 @@ struct Region_cutter {
       result.emplace_back(v, best);
       result.emplace_back(v, m.next_around_source(best));
     }
+    // 3. Lines from the boundary of the region, one way: in a strip one face wide there is no
+    //    interior vertex, and the only cut is a single edge across.
+    for (int f : faces) {
+      int h = m.face_halfedge[f];
+      for (int k = 0; k < 4; ++k, h = m.next[h]) {
+        if (!sep(h)) continue;
+        for (int g = m.next[h]; !sep(g); g = m.next[g ^ 1]) result.emplace_back(m.target[h], g);
+      }
+    }
     return result;
   }
 
   template <typename SeedOrder>
-  bool try_cut(int v, int h, const SeedOrder& prefer, int defect, const std::vector<int>& faces,
+  bool try_cut(int v, int h, const SeedOrder& prefer, long long defect, const std::vector<int>& faces,
                std::vector<std::vector<int>>& parts) {
     const std::size_t first_new = state.paths.size();
     Tracing_engine<Constant_speed, SeedOrder> engine(m, state, Constant_speed(), prefer);
-    const int a = state.new_path(v, Path_kind::cut, 0.), b = state.new_path(v, Path_kind::cut, 0.);
-    state.vertex_time[v] = 0.;
-    engine.launch(a, h, 0);
-    engine.launch(b, m.straight(h ^ 1), 0);
+    const bool from_boundary = state.is_traced(v) || m.on_border[v];
+    if (from_boundary) {  // one particle, into the region
+      engine.launch(state.new_path(v, Path_kind::cut, 0.), h, 0);
+    } else {  // both ways from an interior seed
+      const int a = state.new_path(v, Path_kind::cut, 0.), b = state.new_path(v, Path_kind::cut, 0.);
+      state.vertex_time[v] = 0.;
+      engine.launch(a, h, 0);
+      engine.launch(b, m.straight(h ^ 1), 0);
+    }
     engine.run();
     parts = split(faces);
-    int new_defect = 0;
+    long long new_defect = 0;
     for (const std::vector<int>& part : parts) new_defect += shape(part).defect();
     if (new_defect < defect) return true;
     // undo
     for (int e : engine.claimed_edges()) state.edge_path[e] = -1;
     state.paths.resize(first_new);
-    state.vertex_time[v] = Tracing_state::untraced;
+    if (!from_boundary) state.vertex_time[v] = Tracing_state::untraced;
     for (int w : engine.traced_vertices()) state.vertex_time[w] = Tracing_state::untraced;
     return false;
   }
@@ -186,7 +202,6 @@ std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, c
     bool done = false;
     std::vector<std::vector<int>> parts;
     for (const std::pair<int, int>& c : cutter.candidates(faces, vertex_less)) {
-      if (state.is_traced(c.first)) continue;
       if (cutter.try_cut(c.first, c.second, prefer, before.defect(), faces, parts)) {
         done = true;
         break;

@@ -125,7 +125,7 @@ void make_cylinder(PolygonMesh& mesh, int around, int along, double radius = 1.0
 /// face centroids), `steps` times.
 template <typename PolygonMesh>
 void refine_quad_mesh(PolygonMesh& mesh, int steps = 1) {
-  CGAL::Subdivision_method_3::PQQ(mesh, CGAL::Linear_mask_3<PolygonMesh>(&mesh),
+  CGAL::Subdivision_method_3::PQQ(mesh, CGAL::Linear_mask_3<PolygonMesh>(&mesh, get(CGAL::vertex_point, mesh)),
                                   CGAL::parameters::number_of_iterations(steps));
 }
 

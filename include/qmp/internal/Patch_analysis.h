@@ -7,7 +7,8 @@
 //   loops   number of boundary loops,
 //   fans    for each boundary vertex occurrence, the number of region faces in its fan:
 //           1 convex corner, 2 straight, 3 or more concave (a dangling path's tip has 4),
-//   pinches vertices met more than once by the boundary loops,
+//   pinches vertices met more than once by the boundary loops (where the region touches itself, at
+//           a vertex or along a seam of path edges with the region on both sides),
 //   irregular interior vertices of valence != 4.
 // By the discrete Gauss-Bonnet theorem a disk without irregular interior vertex has
 // convex - concave = 4, so a disk with no concave corner, no pinch and no irregular interior vertex
@@ -54,7 +55,7 @@ struct Region_shape {
   int loops = 0;
   int convex = 0;
   int concave = 0;  // sum over concave fans of (faces in the fan - 2)
-  int pinches = 0;  // sum over boundary vertices of (occurrences - 1)
+  int pinches = 0;  // vertices met more than once by the boundary loops: where the region touches itself
   int irregular = 0;
   int first_pinch = -1, first_concave = -1, first_irregular = -1;
 
@@ -63,8 +64,12 @@ struct Region_shape {
     if (loops == 0) return std::max(1, 2 - chi);
     return std::max(0, 1 - chi);
   }
-  /// A measure that every useful cut lowers; 0 exactly for a disk that is a grid.
-  int defect() const { return 4 * topological_defect() + pinches + concave + 4 * irregular; }
+  /// A measure that every useful cut lowers; 0 exactly for a disk that is a grid. Topology comes
+  /// first: cutting an annulus across leaves a disk that touches itself along the cut (a seam),
+  /// which further cuts then separate, one touching vertex fewer at a time.
+  long long defect() const {
+    return (static_cast<long long>(topological_defect() + irregular) << 32) + pinches + concave;
+  }
   bool is_grid_disk() const { return defect() == 0; }
 
   std::string describe() const {
@@ -116,17 +121,19 @@ Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& face
     } while (h != h0);
   }
   int boundary_vertices = 0;
+  std::vector<int> pinched;
   for (int h : boundary) {
     const int v = m.target[h];
     if (s.vertex_count[v] > 0) {
       ++boundary_vertices;
       if (s.vertex_count[v] > 1) {
-        r.pinches += s.vertex_count[v] - 1;
+        pinched.push_back(v);
         if (r.first_pinch == -1) r.first_pinch = v;
       }
       s.vertex_count[v] = -s.vertex_count[v];  // count each vertex once
     }
   }
+  r.pinches = static_cast<int>(pinched.size());
   // chi of the unpinched surface: each boundary halfedge is one edge and ends at one fan-vertex, so
   // they cancel; what remains are the interior vertices and interior edges.
   const int interior_vertices = vertices - boundary_vertices;

@@ -1,0 +1,65 @@
+// Named parameters of the B-spline fitting module.
+//
+// qmp's pack type `qmp::Named_parameters` (qmp/parameters.h) has a closed set of member functions,
+// and the partitioning library must not know about this optional module; so the module's tags are
+// declared here, in `qmp::internal_np` like qmp's own, and their free functions, in
+// `qmp::bspline::parameters`, start a `qmp::Named_parameters` pack that CGAL's (and qmp's)
+// parameters can follow:
+//
+//   qmp::bspline::parameters::samples_per_quad(8).vertex_point_map(vpm)
+//
+// and, since a free function cannot be a member of an existing pack, each also takes a pack to
+// extend as a second argument:
+//
+//   samples_per_quad(8, keep_samples(true))
+//
+// A function of the module also accepts any CGAL pack without these parameters (they then take
+// their defaults).
+#ifndef QMP_BSPLINE_PARAMETERS_H
+#define QMP_BSPLINE_PARAMETERS_H
+
+#include <qmp/parameters.h>
+
+namespace qmp {
+namespace internal_np {
+enum samples_per_quad_t { samples_per_quad };
+enum keep_samples_t { keep_samples };
+}  // namespace internal_np
+
+namespace bspline {
+namespace parameters {
+
+using qmp::parameters::default_values;
+
+/// The deviation is measured at k x k samples per quad of each patch (default 8; k >= 1).
+template <typename K>
+Named_parameters<K, qmp::internal_np::samples_per_quad_t> samples_per_quad(const K& k) {
+  return Named_parameters<K, qmp::internal_np::samples_per_quad_t>(k);
+}
+
+/// Whether `measure_deviation()` returns every sample with its distance (default `false`), e.g.
+/// to write a colour map.
+template <typename K>
+Named_parameters<K, qmp::internal_np::keep_samples_t> keep_samples(const K& k) {
+  return Named_parameters<K, qmp::internal_np::keep_samples_t>(k);
+}
+
+/// `samples_per_quad(k)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::samples_per_quad_t, CGAL::Named_function_parameters<T, Tag, Base>>
+samples_per_quad(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
+}
+
+/// `keep_samples(b)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::keep_samples_t, CGAL::Named_function_parameters<T, Tag, Base>>
+keep_samples(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
+}
+
+}  // namespace parameters
+}  // namespace bspline
+}  // namespace qmp
+
+#endif  // QMP_BSPLINE_PARAMETERS_H

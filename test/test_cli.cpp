@@ -1,0 +1,136 @@
+// The command-line tool: outputs, report schema, errors and exit codes, no partial output.
+#include "test_support.h"
+
+#include <CGAL/Surface_mesh/IO/PLY.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace qmp_test;
+
+namespace {
+
+struct Cli_run {
+  int status;
+  std::string out, err;
+};
+
+std::filesystem::path scratch_dir() {
+  const auto d = std::filesystem::temp_directory_path() / ("qmp_cli_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Cli_run run_qmp(const std::string& arguments) {
+  const auto d = scratch_dir();
+  const std::string command = std::string(QMP_CLI) + " " + arguments + " >" + (d / "stdout").string() + " 2>" +
+                              (d / "stderr").string();
+  const int raw = std::system(command.c_str());
+  return Cli_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(d / "stdout"), slurp(d / "stderr")};
+}
+
+}  // namespace
+
+TEST(Cli, PartitionsTheBuiltInExample) {
+  const auto d = scratch_dir();
+  const auto off = d / "bracket.off", ply = d / "bracket.ply", json = d / "bracket.json";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
+  const Cli_run r = run_qmp("partition " + off.string() + " -o " + ply.string() + " --report " + json.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("patches"), std::string::npos);
+
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(report["mesh"]["faces"], 1312);
+  EXPECT_EQ(report["mesh"]["boundary_edges"], 0);
+  EXPECT_EQ(report["method"], "mcg");
+  EXPECT_TRUE(report["valid"].get<bool>());
+  ASSERT_EQ(report["face_patch"].size(), 1312u);
+  const std::size_t patches = report["patches"];
+  std::set<int> ids(report["face_patch"].begin(), report["face_patch"].end());
+  EXPECT_EQ(ids.size(), patches);
+  EXPECT_EQ(*ids.rbegin() + 1, static_cast<int>(patches));
+  double total = 0;
+  std::size_t edges = 0;
+  for (const auto& p : report["paths"]) {
+    EXPECT_EQ(p["seed"], p["vertices"][0]);
+    EXPECT_TRUE(p["kind"] == "extraordinary" || p["kind"] == "cut");
+    EXPECT_TRUE(p["end"] == "boundary" || p["end"] == "t_junction" || p["end"] == "collision" || p["end"] == "extraordinary");
+    total += p["cost"].get<double>();
+    edges += p["vertices"].size() - 1;
+  }
+  EXPECT_NEAR(total, report["cost"].get<double>(), 1e-9);
+  EXPECT_EQ(edges, report["traced_edges"].get<std::size_t>());
+  for (const char* stage : {"read", "validate", "trace", "cut", "check"}) EXPECT_TRUE(report["timings_ms"].contains(stage));
+
+  // The paths of the report, in the file's numbering, are a valid partition of the file's mesh.
+  Mesh m;
+  std::ifstream in(off);
+  ASSERT_TRUE(CGAL::IO::read_OFF(in, m));
+  std::vector<std::vector<Mesh::Vertex_index>> paths;
+  for (const auto& p : report["paths"]) {
+    paths.emplace_back();
+    for (int v : p["vertices"]) paths.back().push_back(Mesh::Vertex_index(v));
+  }
+  std::vector<int> labels = report["face_patch"];
+  auto patch = boost::make_function_property_map<Mesh::Face_index>([&](Mesh::Face_index f) { return labels[f]; });
+  const qmp::Partition_check c = qmp::check_structured_partition(m, patch, paths);
+  EXPECT_TRUE(c.valid) << c.message;
+
+  // The PLY has the per-face patch property.
+  Mesh out;
+  std::ifstream ply_in(ply);
+  ASSERT_TRUE(CGAL::IO::read_PLY(ply_in, out));
+  auto read_patch = out.property_map<Mesh::Face_index, int>("f:patch");
+  ASSERT_TRUE(read_patch.second);
+  ASSERT_EQ(num_faces(out), 1312u);
+  for (Mesh::Face_index f : out.faces()) EXPECT_EQ(read_patch.first[f], labels[f]);
+  const bool has_colour = out.property_map<Mesh::Face_index, CGAL::IO::Color>("f:color").second;
+  EXPECT_TRUE(has_colour);
+}
+
+TEST(Cli, InvalidInputFailsAndWritesNothing) {
+  const auto d = scratch_dir();
+  const auto bad = d / "triangle.off";
+  std::ofstream(bad) << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const auto ply = d / "never.ply", json = d / "never.json";
+  const Cli_run r = run_qmp("partition " + bad.string() + " -o " + ply.string() + " --report " + json.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "qmp: error: " + bad.string() + ": face 0 has 3 vertices; qmp needs a pure quad mesh\n");
+  EXPECT_FALSE(std::filesystem::exists(ply));
+  EXPECT_FALSE(std::filesystem::exists(json));
+  for (const auto& entry : std::filesystem::directory_iterator(d))
+    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << "left behind: " << entry.path();
+
+  EXPECT_EQ(run_qmp("partition " + (d / "missing.obj").string()).status, 1);
+  EXPECT_EQ(run_qmp("partition").status, 2);
+  EXPECT_EQ(run_qmp("partition x.off --method nonsense").status, 2);
+  EXPECT_EQ(run_qmp("frobnicate").status, 2);
+  const Cli_run help = run_qmp("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("qmp partition INPUT"), std::string::npos);
+}
+
+TEST(Cli, SharedBadMeshesFail) {
+  const auto dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "../shared/meshes not present";
+  const auto d = scratch_dir();
+  for (const char* f : {"triangle_face.off", "nonmanifold_edge.off", "nonmanifold_vertex.off", "flipped_face.off",
+                        "nan_coordinate.off", "index_out_of_range.off", "empty.off", "truncated.off", "not_a_mesh.off",
+                        "one_based_indices.off"}) {
+    const auto out = d / "out.ply";
+    const Cli_run r = run_qmp("partition " + (dir / "bad" / f).string() + " -o " + out.string());
+    EXPECT_EQ(r.status, 1) << f;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << f;
+  }
+}
