@@ -14,3 +14,9 @@ target_compile_definitions(qmp_tests PRIVATE
   QMP_CLI="$<TARGET_FILE:qmp_cli>")
 include(GoogleTest)
 gtest_discover_tests(qmp_tests DISCOVERY_TIMEOUT 120)
+
+# The installed package, used by a downstream CGAL application.
+add_test(NAME Install.DownstreamApplication
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream.cmake)
+set_tests_properties(Install.DownstreamApplication PROPERTIES TIMEOUT 600)

@@ -24,6 +24,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <iterator>
+#include <limits>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -272,11 +274,16 @@ void validate_quad_mesh(const FaceGraph& g, const NamedParameters& np = paramete
       out << "vertex " << get(vim, v) << " has a coordinate that is not a finite number (" << get(vpm, v) << ")";
       throw Invalid_mesh_error(out.str(), E::vertex, get(vim, v));
     }
-    if (halfedge(v, g) != GT::null_halfedge() && CGAL::Polygon_mesh_processing::is_non_manifold_vertex(v, g)) {
-      std::ostringstream out;
-      out << "vertex " << get(vim, v) << " is non-manifold: its faces form more than one fan";
-      throw Invalid_mesh_error(out.str(), E::vertex, get(vim, v));
-    }
+  }
+  // Non-manifold vertices, all at once (the per-vertex test of CGAL is linear in the mesh size).
+  std::vector<typename GT::halfedge_descriptor> umbrellas;  // one halfedge per extra fan
+  CGAL::Polygon_mesh_processing::non_manifold_vertices(g, std::back_inserter(umbrellas));
+  if (!umbrellas.empty()) {
+    std::size_t first = std::numeric_limits<std::size_t>::max();
+    for (typename GT::halfedge_descriptor h : umbrellas) first = (std::min)(first, static_cast<std::size_t>(get(vim, target(h, g))));
+    std::ostringstream out;
+    out << "vertex " << first << " is non-manifold: its faces form more than one fan";
+    throw Invalid_mesh_error(out.str(), E::vertex, first);
   }
 }
 

@@ -1,0 +1,15 @@
+# Installs qmp into a scratch prefix, then configures, builds and runs examples/downstream against
+# it: what a CGAL application linking qmp does. Run by ctest with -DBINARY_DIR and -DSOURCE_DIR.
+set(prefix ${BINARY_DIR}/downstream-install)
+set(build ${BINARY_DIR}/downstream-build)
+file(REMOVE_RECURSE ${prefix} ${build})
+function(run)
+  execute_process(COMMAND ${ARGV} RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "failed (${status}): ${ARGV}")
+  endif()
+endfunction()
+run(${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix})
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/downstream -B ${build} -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${build})
+run(${build}/partition_example)
