@@ -54,7 +54,20 @@ CGAL::IO::Color patch_colour(std::size_t patch);
 
 /// The options of `qmp partition` that other subcommands (which partition first) share.
 struct Partition_options {
-  std::string method = "mcg";
+  std::string method = "mcg";  // mcg, sc or pf
+  qmp::Path_cost_parameters cost;
+  double rho = 0.4;  // feature edges, for the feature coverage: theta > rho
+  qmp::Flip_search search = qmp::Flip_search::greedy;
+  unsigned seed = 0;
+};
+
+/// What one stage (MCG, SC, PF) gave.
+struct Stage_result {
+  std::string name;
+  double cost = 0;
+  std::size_t patches = 0, t_junctions = 0;
+  qmp::Feature_coverage coverage;
+  double ms = 0;
 };
 
 /// Reads the partition option at `args[i]` (advancing `i` past its value); false if `args[i]` is
@@ -74,7 +87,10 @@ struct Partition_outcome {
   std::vector<double> path_costs;
   double cost = 0;  // G_W
   qmp::Path_cost_parameters cost_parameters;
-  std::vector<std::pair<std::string, double>> timings_ms;  // by stage, in order
+  std::vector<std::pair<std::string, double>> timings_ms;  // by step, in order
+  std::vector<Stage_result> stages;
+  qmp::Flip_statistics flips;  // for pf
+  qmp::Feature_coverage coverage;
 };
 
 /// Reads `input`, partitions it and checks the result.

@@ -2,7 +2,6 @@
 #include "cli_common.h"
 
 #include <qmp/IO/read_quad_mesh.h>
-#include <qmp/dihedral_angles.h>
 #include <qmp/is_structured_partition.h>
 
 #include <cmath>
@@ -47,7 +46,30 @@ CGAL::IO::Color patch_colour(std::size_t patch) {
 }
 
 const char* const partition_options_help =
-    "    --method mcg         the motorcycle graph of Eppstein et al. (default; the only method so far)\n";
+    "    --method M           mcg: the motorcycle graph of Eppstein et al. (default, canonical);\n"
+    "                         sc: speed control, particles run at the dihedral angle of their edge;\n"
+    "                         pf: speed control, then path flipping\n"
+    "    --alpha A            weight of flat edges in the path cost F = -C + A D (default 0.4)\n"
+    "    --epsilon E          an edge with dihedral angle <= E is flat (default 1.0; 0.2 for smooth models)\n"
+    "    --rho R              feature edges, for the reported feature coverage: angle > R (default 0.4)\n"
+    "    --search greedy|random  path flipping search (default greedy)\n"
+    "    --seed N             seed of the random search (default 0)\n";
+
+namespace {
+
+double parse_number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(value)) throw Usage_error("option " + option + " needs a number, not '" + text + "'");
+  return value;
+}
+
+}  // namespace
 
 bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options) {
   const std::string& a = args[i];
@@ -57,32 +79,86 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   };
   if (a == "--method") {
     options.method = value();
-    if (options.method != "mcg") throw Usage_error("unknown method '" + options.method + "' (available: mcg)");
-    return true;
+    if (options.method != "mcg" && options.method != "sc" && options.method != "pf")
+      throw Usage_error("unknown method '" + options.method + "' (available: mcg, sc, pf)");
+  } else if (a == "--alpha") {
+    options.cost.alpha = parse_number(a, value());
+  } else if (a == "--epsilon") {
+    options.cost.epsilon = parse_number(a, value());
+  } else if (a == "--rho") {
+    options.rho = parse_number(a, value());
+  } else if (a == "--search") {
+    const std::string& s = value();
+    if (s == "greedy")
+      options.search = qmp::Flip_search::greedy;
+    else if (s == "random")
+      options.search = qmp::Flip_search::random;
+    else
+      throw Usage_error("unknown search '" + s + "' (available: greedy, random)");
+  } else if (a == "--seed") {
+    const double n = parse_number(a, value());
+    if (n < 0 || n != std::floor(n) || n > 4294967295.0) throw Usage_error("option --seed needs a non-negative integer");
+    options.seed = static_cast<unsigned>(n);
+  } else {
+    return false;
   }
-  return false;
+  return true;
 }
 
 Partition_outcome compute_partition(const std::string& input, const Partition_options& options) {
-  (void)options;  // one method so far
   Partition_outcome out;
   auto clock = std::chrono::steady_clock::now();
-  auto lap = [&](const char* stage) {
-    out.timings_ms.emplace_back(stage, ms_since(clock));
+  auto lap = [&](const char* step) {
+    const double ms = ms_since(clock);
+    out.timings_ms.emplace_back(step, ms);
     clock = std::chrono::steady_clock::now();
+    return ms;
   };
   qmp::IO::read_quad_mesh(input, out.mesh);
   lap("read");
   qmp::Motorcycle_graph<Mesh> mg(out.mesh);
   lap("validate");
+  mg.dihedral_angles();
+  lap("dihedral");
+  auto stage = [&](const char* name, double ms) {
+    Stage_result r;
+    r.name = name;
+    r.cost = mg.cost(options.cost);
+    const qmp::Partition_statistics st = mg.statistics();
+    r.patches = st.patches;
+    r.t_junctions = st.t_junctions;
+    r.coverage = mg.feature_coverage(options.rho);
+    r.ms = ms;
+    out.stages.push_back(r);
+  };
+  // The motorcycle graph first: the reference every method is compared with.
   mg.add_extraordinary_seeds();
   mg.trace();
-  lap("trace");
+  double ms = lap("trace_mcg");
   mg.cut_non_disk_regions();
-  lap("cut");
+  ms += lap("cut_mcg");
+  stage("mcg", ms);
+  if (options.method != "mcg") {
+    mg.clear_paths();
+    mg.add_extraordinary_seeds();
+    mg.trace(qmp::Dihedral_speed());
+    ms = lap("trace_sc");
+    mg.cut_non_disk_regions();
+    ms += lap("cut_sc");
+    stage("sc", ms);
+  }
+  if (options.method == "pf") {
+    qmp::Flip_options flip;
+    flip.cost = options.cost;
+    flip.search = options.search;
+    flip.random_seed = options.seed;
+    out.flips = mg.flip_paths(flip);
+    stage("pf", lap("flip"));
+  }
 
   mg.patch_labels(out.face_patch);
   out.statistics = mg.statistics();
+  out.coverage = mg.feature_coverage(options.rho);
   out.paths = mg.tracing_state().paths;
   std::vector<long long> labels(out.face_patch.begin(), out.face_patch.end());
   std::vector<std::vector<int>> path_vertices;
@@ -91,17 +167,9 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   if (!check.valid) throw qmp::Partition_failure(input + ": the partition is not structured: " + check.message);
   lap("check");
 
-  std::vector<double> theta(num_edges(out.mesh));
-  qmp::compute_dihedral_angles(out.mesh,
-                               boost::make_iterator_property_map(theta.begin(), get(boost::edge_index, out.mesh)));
-  std::vector<double> angles;
-  for (const std::vector<int>& vs : path_vertices) {
-    angles.clear();
-    for (std::size_t k = 1; k < vs.size(); ++k) {
-      const auto h = halfedge(Mesh::Vertex_index(vs[k - 1]), Mesh::Vertex_index(vs[k]), out.mesh).first;
-      angles.push_back(theta[edge(h, out.mesh)]);
-    }
-    out.path_costs.push_back(qmp::path_cost(angles.begin(), angles.end(), out.cost_parameters));
+  out.cost_parameters = options.cost;
+  for (std::size_t i = 0; i < out.paths.size(); ++i) {
+    out.path_costs.push_back(mg.path_cost(i, options.cost));
     out.cost += out.path_costs.back();
   }
   for (Mesh::Edge_index e : edges(out.mesh)) out.border_edges += is_border(e, out.mesh);

@@ -79,7 +79,11 @@ Json report_json(const std::string& input, const Partition_options& options, con
                     {"extraordinary_vertices", s.extraordinary_vertices},
                     {"boundary_edges", r.border_edges}};
   report["method"] = options.method;
-  report["parameters"] = {{"alpha", r.cost_parameters.alpha}, {"epsilon", r.cost_parameters.epsilon}};
+  report["parameters"] = {{"alpha", r.cost_parameters.alpha},
+                          {"epsilon", r.cost_parameters.epsilon},
+                          {"rho", options.rho},
+                          {"search", options.search == qmp::Flip_search::greedy ? "greedy" : "random"},
+                          {"seed", options.seed}};
   Json paths = Json::array();
   for (std::size_t i = 0; i < r.paths.size(); ++i) {
     const qmp::internal::Path_record& p = r.paths[i];
@@ -96,6 +100,23 @@ Json report_json(const std::string& input, const Partition_options& options, con
   report["cut_paths"] = s.cut_paths;
   report["traced_edges"] = s.traced_edges;
   report["cost"] = r.cost;
+  report["feature_coverage"] = {{"weight", r.coverage.covered},
+                                {"feature_edges", r.coverage.feature_edges},
+                                {"covered_edges", r.coverage.covered_edges}};
+  Json stages = Json::array();
+  for (const Stage_result& st : r.stages)
+    stages.push_back({{"name", st.name},
+                      {"cost", st.cost},
+                      {"patches", st.patches},
+                      {"t_junctions", st.t_junctions},
+                      {"feature_coverage", st.coverage.covered},
+                      {"ms", st.ms}});
+  report["stages"] = std::move(stages);
+  if (options.method == "pf")
+    report["path_flipping"] = {{"iterations", r.flips.iterations},
+                               {"candidates_evaluated", r.flips.candidates_evaluated},
+                               {"cost_before", r.flips.cost_before},
+                               {"cost_after", r.flips.cost_after}};
   report["valid"] = true;  // compute_partition() returns checked partitions only
   Json timings = Json::object();
   for (const auto& t : r.timings_ms) timings[t.first] = t.second;
@@ -138,8 +159,15 @@ int run_partition(const std::vector<std::string>& args) {
               << s.extraordinary_vertices << " extraordinary vertices, " << r.border_edges << " border edges\n"
               << "method " << options.method << ": " << s.patches << " patches, " << s.t_junctions
               << " T-junctions, " << s.plus_junctions << " + junctions, " << s.paths << " paths (" << s.cut_paths
-              << " cuts), " << s.traced_edges << " traced edges, cost G_W = " << r.cost << "\n"
-              << "every patch is a grid disk (checked)\n";
+              << " cuts), " << s.traced_edges << " traced edges\n";
+    for (const Stage_result& st : r.stages)
+      std::cout << "  stage " << st.name << ": G_W = " << st.cost << ", " << st.patches << " patches, "
+                << st.t_junctions << " T-junctions, feature coverage " << st.coverage.covered << ", " << st.ms
+                << " ms\n";
+    if (options.method == "pf")
+      std::cout << "  path flipping: " << r.flips.iterations << " flips, " << r.flips.candidates_evaluated
+                << " candidates evaluated\n";
+    std::cout << "every patch is a grid disk (checked)\n";
   }
 
   std::vector<Staged_file> staged;

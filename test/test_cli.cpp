@@ -70,7 +70,11 @@ TEST(Cli, PartitionsTheBuiltInExample) {
   }
   EXPECT_NEAR(total, report["cost"].get<double>(), 1e-9);
   EXPECT_EQ(edges, report["traced_edges"].get<std::size_t>());
-  for (const char* stage : {"read", "validate", "trace", "cut", "check"}) EXPECT_TRUE(report["timings_ms"].contains(stage));
+  for (const char* step : {"read", "validate", "dihedral", "trace_mcg", "cut_mcg", "check", "cost"})
+    EXPECT_TRUE(report["timings_ms"].contains(step)) << step;
+  ASSERT_EQ(report["stages"].size(), 1u);
+  EXPECT_EQ(report["stages"][0]["name"], "mcg");
+  EXPECT_NEAR(report["stages"][0]["cost"].get<double>(), report["cost"].get<double>(), 1e-9);
 
   // The paths of the report, in the file's numbering, are a valid partition of the file's mesh.
   Mesh m;
@@ -96,6 +100,33 @@ TEST(Cli, PartitionsTheBuiltInExample) {
   for (Mesh::Face_index f : out.faces()) EXPECT_EQ(read_patch.first[f], labels[f]);
   const bool has_colour = out.property_map<Mesh::Face_index, CGAL::IO::Color>("f:color").second;
   EXPECT_TRUE(has_colour);
+}
+
+TEST(Cli, SpeedControlAndPathFlippingStages) {
+  const auto d = scratch_dir();
+  const auto off = d / "bracket.off", json = d / "pf.json";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
+  const Cli_run r = run_qmp("partition " + off.string() + " --method pf --alpha 0.3 --epsilon 0.9 --report " + json.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(report["method"], "pf");
+  EXPECT_DOUBLE_EQ(report["parameters"]["alpha"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(report["parameters"]["epsilon"].get<double>(), 0.9);
+  ASSERT_EQ(report["stages"].size(), 3u);
+  std::vector<std::string> names;
+  for (const auto& st : report["stages"]) {
+    names.push_back(st["name"]);
+    for (const char* key : {"cost", "patches", "t_junctions", "feature_coverage", "ms"}) EXPECT_TRUE(st.contains(key)) << key;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"mcg", "sc", "pf"}));
+  EXPECT_LE(report["stages"][2]["cost"].get<double>(), report["stages"][1]["cost"].get<double>() + 1e-9);
+  EXPECT_NEAR(report["stages"][2]["cost"].get<double>(), report["cost"].get<double>(), 1e-6);
+  EXPECT_TRUE(report["path_flipping"].contains("iterations"));
+  EXPECT_GE(report["path_flipping"]["candidates_evaluated"].get<int>(), report["path_flipping"]["iterations"].get<int>());
+  EXPECT_TRUE(report["feature_coverage"].contains("weight"));
+  EXPECT_EQ(run_qmp("partition " + off.string() + " --method pf --search sideways").status, 2);
+  EXPECT_EQ(run_qmp("partition " + off.string() + " --alpha x").status, 2);
+  EXPECT_EQ(run_qmp("partition " + off.string() + " --method sc --search random --seed 3 --quiet").status, 0);
 }
 
 TEST(Cli, InvalidInputFailsAndWritesNothing) {

@@ -37,6 +37,29 @@ TEST_P(SharedMesh, MotorcycleGraphIsAStructuredPartition) {
   for (const auto& p : mg.tracing_state().paths) EXPECT_NE(p.end, qmp::Path_end::running);
 }
 
+TEST_P(SharedMesh, SpeedControlAndPathFlippingAreStructuredPartitions) {
+  Mesh m;
+  qmp::IO::read_quad_mesh(GetParam().string(), m);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  const double mcg_cost = [&] {
+    mg.add_extraordinary_seeds();
+    mg.trace();
+    mg.cut_non_disk_regions();
+    return mg.cost();
+  }();
+  mg.clear_paths();
+  mg.add_extraordinary_seeds();
+  mg.trace(qmp::Dihedral_speed());
+  mg.cut_non_disk_regions();
+  EXPECT_TRUE(is_valid(mg, m)) << "after speed control";
+  const double sc_cost = mg.cost();
+  const qmp::Flip_statistics f = mg.flip_paths();
+  EXPECT_TRUE(is_valid(mg, m)) << "after path flipping";
+  EXPECT_LE(f.cost_after, sc_cost + 1e-9);
+  EXPECT_NEAR(f.cost_after, mg.cost(), 1e-6);
+  (void)mcg_cost;
+}
+
 INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh, ::testing::ValuesIn(shared_mesh_files()),
                          [](const ::testing::TestParamInfo<std::filesystem::path>& info) {
                            std::string name = info.param.parent_path().filename().string() + "_" + info.param.stem().string();

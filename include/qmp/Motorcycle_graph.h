@@ -3,8 +3,10 @@
 //
 //   qmp::Motorcycle_graph<Mesh> mg(mesh);      // validates the input
 //   mg.add_extraordinary_seeds();              // one particle per edge of each extraordinary vertex
-//   mg.trace();                                // motorcycle tracing, constant speed
+//   mg.trace();                                // motorcycle tracing, constant speed (MCG)
+//                                              // or mg.trace(qmp::Dihedral_speed()) (SC)
 //   mg.cut_non_disk_regions();                 // extra paths where a region is not a grid disk
+//   mg.flip_paths();                           // path flipping (PF), greedy by default
 //   mg.output_partition(face_patch_map);       // face -> patch id
 //
 // `partition_quad_mesh()` runs the same stages in one call.
@@ -12,6 +14,10 @@
 #define QMP_MOTORCYCLE_GRAPH_H
 
 #include <qmp/cut_non_disk_regions.h>
+#include <qmp/dihedral_angles.h>
+#include <qmp/path_cost.h>
+#include <qmp/path_flipping.h>
+#include <qmp/speed_control.h>
 #include <qmp/internal/Patch_analysis.h>
 #include <qmp/internal/Quad_topology.h>
 #include <qmp/motorcycle_tracing.h>
@@ -23,6 +29,8 @@
 #include <CGAL/Kernel_traits.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace qmp {
@@ -36,6 +44,13 @@ struct Partition_statistics {
   std::size_t cut_paths = 0;
   std::size_t traced_edges = 0;
   std::size_t extraordinary_vertices = 0;
+};
+
+/// How much of the feature weight the paths follow: feature edges are those with theta > rho.
+struct Feature_coverage {
+  double covered = 0;                ///< sum of theta over feature edges on paths / over all feature edges
+  std::size_t feature_edges = 0;     ///< number of feature edges
+  std::size_t covered_edges = 0;     ///< number of feature edges on paths
 };
 
 /// \tparam FaceGraph a model of `FaceGraph` (e.g. `CGAL::Surface_mesh`, `CGAL::Polyhedron_3`)
@@ -121,16 +136,70 @@ class Motorcycle_graph {
     return placed;
   }
 
-  /// Moves every placed particle with the speed policy `speed` (see `Constant_speed`) until all
-  /// have stopped.
-  template <typename SpeedPolicy = Constant_speed>
-  void trace(const SpeedPolicy& speed = SpeedPolicy()) {
-    const Seed_order seed_order{this};
-    internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
-    for (const Pending& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
+  /// Moves every placed particle with the speed policy `speed` until all have stopped:
+  /// `Constant_speed` (default) gives the canonical motorcycle graph, `Dihedral_speed` the paper's
+  /// speed control, `speed_from_map(m)` a speed per edge of the caller's (see speed_control.h).
+  void trace(const Constant_speed& speed = Constant_speed()) {
+    travel_time_.clear();
+    run_engine(speed);
+  }
+  void trace(const Dihedral_speed& speed) {
+    const std::vector<double>& theta = dihedral_angles();
+    travel_time_.resize(theta.size());
+    for (std::size_t e = 0; e < theta.size(); ++e) travel_time_[e] = edge_length(static_cast<int>(e)) / std::max(theta[e], speed.min_speed);
+    run_engine(internal::Time_table_speed{&travel_time_});
+  }
+  template <typename EdgeSpeedMap>
+  void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
+    travel_time_.resize(topology_.number_of_edges());
+    for (int e = 0; e < topology_.number_of_edges(); ++e) {
+      const double f = static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_)));
+      if (!(f > 0)) throw std::invalid_argument("qmp: the speed of every edge must be positive");
+      travel_time_[e] = edge_length(e) / f;
+    }
+    run_engine(internal::Time_table_speed{&travel_time_});
+  }
+
+  /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
+  void clear_paths() {
+    state_ = internal::Tracing_state(topology_);
     pending_.clear();
-    engine.run();
+  }
+
+  /// The PF operation alone, at the vertex `position` (>= 1) of path `path`: truncates the path
+  /// there and resumes the paths that had stopped on the removed part (path_flipping.h). Returns
+  /// false, changing nothing, if it is no PF operation (the path ends at an extraordinary vertex) or
+  /// its result would not be a structured partition. Path indices are kept.
+  bool flip(std::size_t path, std::size_t position) {
+    const Seed_order seed_order{this};
+    if (travel_time_.empty()) {
+      internal::Path_flipper<Constant_speed, Seed_order> flipper(topology_, state_, dihedral_angles(), Constant_speed(),
+                                                                 seed_order, Path_cost_parameters());
+      return flipper.flip(static_cast<int>(path), static_cast<int>(position));
+    }
+    internal::Path_flipper<internal::Time_table_speed, Seed_order> flipper(
+        topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order,
+        Path_cost_parameters());
+    return flipper.flip(static_cast<int>(path), static_cast<int>(position));
+  }
+
+  /// Path flipping (PF) on the current paths, with the speeds of the last `trace()`; see
+  /// path_flipping.h. Paths of kind `cut` are never truncated. Returns the iterations, the
+  /// candidates evaluated and G_W before and after.
+  Flip_statistics flip_paths(const Flip_options& options = Flip_options()) {
+    const Seed_order seed_order{this};
+    Flip_statistics stats;
+    if (travel_time_.empty()) {
+      internal::Path_flipper<Constant_speed, Seed_order> flipper(topology_, state_, dihedral_angles(), Constant_speed(),
+                                                                 seed_order, options.cost);
+      stats = flipper.run(options);
+    } else {
+      internal::Path_flipper<internal::Time_table_speed, Seed_order> flipper(
+          topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order, options.cost);
+      stats = flipper.run(options);
+    }
     drop_empty_paths();
+    return stats;
   }
 
   /// Cuts every region that is not an m x n grid disk with extra straight paths (kind
@@ -159,10 +228,13 @@ class Motorcycle_graph {
     return p;
   }
 
+  /// Every path with at least one edge (a single `flip()` can leave a path without edges, which
+  /// the stages drop).
   std::vector<Path> paths() const {
     std::vector<Path> result;
     result.reserve(number_of_paths());
-    for (std::size_t i = 0; i < number_of_paths(); ++i) result.push_back(path(i));
+    for (std::size_t i = 0; i < number_of_paths(); ++i)
+      if (state_.paths[i].number_of_edges() > 0) result.push_back(path(i));
     return result;
   }
 
@@ -220,6 +292,55 @@ class Motorcycle_graph {
   }
 
   bool is_extraordinary(vertex_descriptor v) const { return topology_.is_extraordinary(index(v)); }
+
+  /// theta(e) of every edge, by edge index (computed on first use; see dihedral_angles.h).
+  const std::vector<double>& dihedral_angles() const {
+    if (theta_.empty() && topology_.number_of_edges() > 0) {
+      theta_.resize(topology_.number_of_edges());
+      fill_dihedral_angles();
+    }
+    return theta_;
+  }
+
+  /// F(W) of path `i` (path_cost.h).
+  double path_cost(std::size_t i, const Path_cost_parameters& c = Path_cost_parameters()) const {
+    return internal::path_cost(topology_, state_.paths[i], dihedral_angles(), c);
+  }
+
+  /// G_W, the sum of F(W) over the paths.
+  double cost(const Path_cost_parameters& c = Path_cost_parameters()) const {
+    double g = 0;
+    for (std::size_t i = 0; i < number_of_paths(); ++i) g += path_cost(i, c);
+    return g;
+  }
+
+  /// The share of the feature weight on paths; feature edges have theta > `rho`, decided with
+  /// `dihedral_angle_exceeds()` on the face normals.
+  Feature_coverage feature_coverage(double rho = 0.4) const {
+    const std::vector<double>& theta = dihedral_angles();
+    Feature_coverage c;
+    double total = 0, on_paths = 0;
+    for (int e = 0; e < topology_.number_of_edges(); ++e) {
+      if (!is_feature_edge(e, rho)) continue;
+      ++c.feature_edges;
+      total += theta[e];
+      if (state_.edge_path[e] != -1) {
+        ++c.covered_edges;
+        on_paths += theta[e];
+      }
+    }
+    c.covered = total > 0 ? on_paths / total : 1.0;
+    return c;
+  }
+
+  /// Whether edge `e` (internal index) has a dihedral angle above `rho`, by an exact predicate.
+  bool is_feature_edge(int e, double rho) const {
+    if (topology_.is_border_edge(e)) return false;
+    const auto n1 = face_normal(topology_.face[2 * e]), n2 = face_normal(topology_.face[2 * e + 1]);
+    const typename GeomTraits::Vector_3 null = CGAL::NULL_VECTOR;
+    if (n1 == null || n2 == null) return false;
+    return dihedral_angle_exceeds(n1, n2, rho, traits_);
+  }
   /// @}
 
   /// \name Access to the internal numbering (vertex and face indices of the index maps)
@@ -254,6 +375,39 @@ class Motorcycle_graph {
     }
   };
 
+  template <typename SpeedPolicy>
+  void run_engine(const SpeedPolicy& speed) {
+    const Seed_order seed_order{this};
+    internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
+    for (const Pending& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
+    pending_.clear();
+    engine.run();
+    drop_empty_paths();
+  }
+
+  double edge_length(int e) const {
+    return std::sqrt(CGAL::to_double(traits_.compute_squared_distance_3_object()(
+        points_[topology_.target[2 * e]], points_[topology_.target[2 * e + 1]])));
+  }
+
+  typename GeomTraits::Vector_3 face_normal(int f) const {
+    const int h = topology_.face_halfedge[f];
+    const int a = topology_.source(h), b = topology_.target[h], c = topology_.target[topology_.next[h]],
+              d = topology_.target[topology_.next[topology_.next[h]]];
+    auto vector = traits_.construct_vector_3_object();
+    return traits_.construct_cross_product_vector_3_object()(vector(points_[a], points_[c]), vector(points_[b], points_[d]));
+  }
+
+  void fill_dihedral_angles() const {
+    for (int e = 0; e < topology_.number_of_edges(); ++e) {
+      if (topology_.is_border_edge(e)) {
+        theta_[e] = 0;
+        continue;
+      }
+      theta_[e] = internal::angle_between(face_normal(topology_.face[2 * e]), face_normal(topology_.face[2 * e + 1]), traits_);
+    }
+  }
+
   // Paths that never crossed an edge (their first edge went to another path) carry nothing.
   void drop_empty_paths() {
     std::vector<int> new_id(state_.paths.size(), -1);
@@ -281,6 +435,8 @@ class Motorcycle_graph {
   std::vector<Point_3> points_;
   std::vector<Pending> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
+  std::vector<double> travel_time_;    // per edge, of the last trace; empty for Constant_speed
+  mutable std::vector<double> theta_;  // dihedral angles, on first use
 };
 
 }  // namespace qmp

@@ -36,6 +36,8 @@ struct Region_cutter {
   Tracing_state& state;
   Analysis_scratch scratch;
   std::vector<int> face_mark;  // scratch label per face for splitting a region
+  std::vector<unsigned> seen;  // faces of regions already checked in this round
+  unsigned round = 0;
 
   Region_cutter(const Quad_topology& mesh, Tracing_state& s) : m(mesh), state(s), face_mark(mesh.number_of_faces(), -1) {}
 
@@ -50,6 +52,40 @@ struct Region_cutter {
       if (!extract_grid(m, faces, sep, scratch, grid, why)) r.irregular += 1;  // never seen; keeps it "bad"
     }
     return r;
+  }
+
+  // The faces of the region of `f`.
+  std::vector<int> region_of(int f) {
+    std::vector<int> faces{f}, stack{f};
+    face_mark[f] = -3;
+    while (!stack.empty()) {
+      const int g = stack.back();
+      stack.pop_back();
+      int h = m.face_halfedge[g];
+      for (int k = 0; k < 4; ++k, h = m.next[h]) {
+        const int n = m.face[h ^ 1];
+        if (n != Quad_topology::null && face_mark[n] != -3 && !separates_edge(h >> 1)) {
+          face_mark[n] = -3;
+          faces.push_back(n);
+          stack.push_back(n);
+        }
+      }
+    }
+    for (int g : faces) face_mark[g] = -1;
+    return faces;
+  }
+
+  // Whether the regions containing the faces `seeds` are all m x n grid disks.
+  bool regions_are_grids(const std::vector<int>& seeds) {
+    if (seen.size() != face_mark.size()) seen.assign(face_mark.size(), 0);
+    ++round;
+    for (int f : seeds) {
+      if (seen[f] == round) continue;
+      const std::vector<int> faces = region_of(f);
+      if (shape(faces).defect() != 0) return false;
+      for (int g : faces) seen[g] = round;
+    }
+    return true;
   }
 
   // Splits `faces` into the regions the current paths delimit.

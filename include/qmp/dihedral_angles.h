@@ -51,6 +51,20 @@ bool dihedral_angle_exceeds(const typename GeomTraits::Vector_3& n1, const typen
   return dot < 0 && CGAL::compare(dot * dot, FT(c * c) * sq) == CGAL::LARGER;
 }
 
+namespace internal {
+
+/// The angle between two face normals in [0, pi]; 0 if either is null (a degenerate face).
+template <typename GeomTraits>
+double angle_between(const typename GeomTraits::Vector_3& n1, const typename GeomTraits::Vector_3& n2,
+                     const GeomTraits& traits) {
+  const double cross = std::sqrt(CGAL::to_double(
+      traits.compute_squared_length_3_object()(traits.construct_cross_product_vector_3_object()(n1, n2))));
+  const double dot = CGAL::to_double(traits.compute_scalar_product_3_object()(n1, n2));
+  return std::atan2(cross, dot);  // atan2(0, 0) = 0: no NaN for a null normal
+}
+
+}  // namespace internal
+
 /// Writes into `theta` (a writable edge property map with value type convertible from double) the
 /// unsigned dihedral angle of every edge of `g`, in radians.
 ///
@@ -76,11 +90,7 @@ void compute_dihedral_angles(const FaceGraph& g, EdgeAngleMap theta,
     }
     const auto n1 = quad_normal(face(h, g), g, vpm, traits);
     const auto n2 = quad_normal(face(opposite(h, g), g), g, vpm, traits);
-    const double cross = std::sqrt(CGAL::to_double(
-        traits.compute_squared_length_3_object()(traits.construct_cross_product_vector_3_object()(n1, n2))));
-    const double dot = CGAL::to_double(traits.compute_scalar_product_3_object()(n1, n2));
-    // a zero normal (degenerate face) makes both terms 0: atan2(0, 0) is 0, no NaN
-    put(theta, e, std::atan2(cross, dot));
+    put(theta, e, internal::angle_between(n1, n2, traits));
   }
 }
 

@@ -85,6 +85,8 @@ struct Path_record {
   Path_kind kind = Path_kind::extraordinary;
   Path_end end = Path_end::running;
   int first_halfedge = -1;  // the seed edge, from the seed vertex
+  int lost_halfedge = -1;   // for a particle stopped inside an edge kept by the other one: that edge,
+                            // from the path's last vertex (path flipping resumes it from there)
 
   int seed() const { return vertices.front(); }
   int last() const { return vertices.back(); }
@@ -137,6 +139,7 @@ class Tracing_engine {
       return;
     }
     record.end = Path_end::running;
+    record.lost_halfedge = -1;
     particles_.push_back(Particle{path, h, departure, departure + speed_.travel_time(h), 0, true});
     const int p = static_cast<int>(particles_.size()) - 1;
     state_.in_flight[h] = p;
@@ -245,8 +248,9 @@ class Tracing_engine {
       const Particle &pp = particles_[p], &pq = particles_[q];
       const bool p_keeps = pp.departure != pq.departure ? pp.departure < pq.departure
                                                         : prefer_(pp.path, pq.path);
-      const int keeper = p_keeps ? p : q;
+      const int keeper = p_keeps ? p : q, loser = p_keeps ? q : p;
       complete_edge(keeper, p_keeps ? t : pq.arrival);
+      state_.paths[particles_[loser].path].lost_halfedge = particles_[loser].halfedge;
       stop(p, Path_end::collision);
       stop(q, Path_end::collision);
     }

@@ -18,12 +18,19 @@ namespace qmp {
 
 /// The partitioning methods of the paper (section 3 and 4).
 enum class Method {
-  mcg  ///< plain motorcycle graph (Eppstein et al. 2008): equal speeds, canonical
+  mcg,  ///< plain motorcycle graph (Eppstein et al. 2008): equal speeds, canonical
+  sc,   ///< speed control: particles move at the dihedral angle of their next edge (section 4.1)
+  pf    ///< speed control, then greedy (or random) path flipping (section 4.2)
 };
 
 namespace internal_np {
 enum method_t { method };
 enum cut_non_disk_regions_t { cut_non_disk_regions };
+enum alpha_t { alpha };
+enum epsilon_t { epsilon };
+enum min_speed_t { min_speed };
+enum speed_map_t { speed_map };
+enum flip_search_t { flip_search };
 }  // namespace internal_np
 
 /// A pack of named parameters; see the comment at the top of this file.
@@ -42,6 +49,11 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   }
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::method_t, method)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::cut_non_disk_regions_t, cut_non_disk_regions)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::alpha_t, alpha)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::epsilon_t, epsilon)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::min_speed_t, min_speed)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::speed_map_t, speed_map)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::flip_search_t, flip_search)
 
   // CGAL's parameters, returning qmp packs so that qmp's parameters can follow them.
 #define CGAL_add_named_parameter(X, Y, Z) QMP_ADD_NAMED_PARAMETER(CGAL::internal_np::X, Z)
@@ -68,6 +80,24 @@ template <typename K>
 Named_parameters<K, qmp::internal_np::cut_non_disk_regions_t> cut_non_disk_regions(const K& k) {
   return Named_parameters<K, qmp::internal_np::cut_non_disk_regions_t>(k);
 }
+#define QMP_FREE_NAMED_PARAMETER(TAG, NAME)                          \
+  template <typename K>                                                \
+  Named_parameters<K, qmp::internal_np::TAG> NAME(const K& k) {        \
+    return Named_parameters<K, qmp::internal_np::TAG>(k);              \
+  }
+/// The weight of flat edges in the path cost F(W) = -C(W) + alpha D(W) (default 0.4).
+QMP_FREE_NAMED_PARAMETER(alpha_t, alpha)
+/// The flatness bound of the path cost: an edge with theta <= epsilon counts in D(W) (default 1.0).
+QMP_FREE_NAMED_PARAMETER(epsilon_t, epsilon)
+/// The lower bound of the speed-control speed (default 0.01).
+QMP_FREE_NAMED_PARAMETER(min_speed_t, min_speed)
+/// A readable edge property map of speeds (> 0) replacing the dihedral speed of `Method::sc` and
+/// `Method::pf`: a user speed policy.
+QMP_FREE_NAMED_PARAMETER(speed_map_t, speed_map)
+/// `Flip_search::greedy` (default) or `Flip_search::random` (seeded by `random_seed`).
+QMP_FREE_NAMED_PARAMETER(flip_search_t, flip_search)
+#undef QMP_FREE_NAMED_PARAMETER
+
 // Every CGAL parameter can start a qmp pack too.
 #define CGAL_add_named_parameter(X, Y, Z)                               \
   template <typename K>                                                 \

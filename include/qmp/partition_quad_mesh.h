@@ -17,7 +17,15 @@ namespace qmp {
 /// \tparam FacePatchMap a writable face property map with an integer value type
 ///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{method} `qmp::Method::mcg` (default): the motorcycle graph \cgalParamNEnd
+///   \cgalParamNBegin{method} `qmp::Method::mcg` (default): the motorcycle graph; `Method::sc`: speed
+///     control; `Method::pf`: speed control then path flipping \cgalParamNEnd
+///   \cgalParamNBegin{alpha, epsilon} the path cost F(W) = -C(W) + alpha D(W), defaults 0.4 and 1.0 \cgalParamNEnd
+///   \cgalParamNBegin{min_speed} the lower bound of the speed-control speed, default 0.01 \cgalParamNEnd
+///   \cgalParamNBegin{speed_map} a readable edge property map of speeds (> 0) used instead of the
+///     dihedral angle by `sc` and `pf` \cgalParamNEnd
+///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
+///   \cgalParamNBegin{random_seed} the seed of the random search, default 0 \cgalParamNEnd
+///   \cgalParamNBegin{number_of_iterations} the most flips applied, default unbounded \cgalParamNEnd
 ///   \cgalParamNBegin{cut_non_disk_regions} `true` (default): cut the regions that the tracing leaves
 ///     as annuli, tori or pinched disks; with `false` such regions are returned as they are and the
 ///     partition may not be structured \cgalParamNEnd
@@ -39,12 +47,27 @@ Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_p
 
   const Method method = choose_parameter(get_parameter(np, internal_np::method), Method::mcg);
   const bool cut = choose_parameter(get_parameter(np, internal_np::cut_non_disk_regions), true);
-  (void)method;  // the motorcycle graph is the only method so far
 
   Motorcycle_graph<FaceGraph, VPM, Traits> mg(g, np);
   mg.add_extraordinary_seeds();
-  mg.trace();
+  if (method == Method::mcg) {
+    mg.trace();
+  } else if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, internal_np::speed_map_t>::value) {
+    mg.trace(speed_from_map(get_parameter(np, internal_np::speed_map)));
+  } else {
+    mg.trace(Dihedral_speed{choose_parameter(get_parameter(np, internal_np::min_speed), 0.01)});
+  }
   if (cut) mg.cut_non_disk_regions();
+  if (method == Method::pf) {
+    Flip_options options;
+    options.cost.alpha = choose_parameter(get_parameter(np, internal_np::alpha), options.cost.alpha);
+    options.cost.epsilon = choose_parameter(get_parameter(np, internal_np::epsilon), options.cost.epsilon);
+    options.search = choose_parameter(get_parameter(np, internal_np::flip_search), Flip_search::greedy);
+    options.random_seed = choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u);
+    options.max_iterations = choose_parameter(get_parameter(np, CGAL::internal_np::number_of_iterations),
+                                              options.max_iterations);
+    mg.flip_paths(options);
+  }
   mg.output_partition(face_patch);
   if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, CGAL::internal_np::edge_is_constrained_t>::value) {
     mg.output_constrained_edges(get_parameter(np, CGAL::internal_np::edge_is_constrained));

@@ -2,8 +2,8 @@
 // derivatives, and the interpolation of an (m+1) x (n+1) grid of points by two-stage curve blending
 // under the free-end condition, as in section 5 ("B-spline Surface Fitting") of
 //
-//   E. Gunpinar, M. Moriguchi, H. Suzuki, Y. Ohtake, Feature-aware partitions from the motorcycle
-//   graph, Computer-Aided Design (2014).
+//   E. Gunpinar, M. Moriguchi, H. Suzuki, Y. Ohtake, Feature-aware partitions from
+//   motorcycle graph, Computer-Aided Design 47 (2014).
 //
 // This header depends on Eigen only (no CGAL): the OpenCASCADE exporter, a compiled component, is
 // built against it without paying for CGAL.

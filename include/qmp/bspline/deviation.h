@@ -1,5 +1,5 @@
 // How far fitted B-spline surfaces are from the quad mesh they were fitted to: the measure behind
-// Figs. 13 and 14 of Gunpinar et al., Feature-aware partitions from the motorcycle graph (CAD
+// Figs. 13 and 14 of Gunpinar et al., Feature-aware partitions from motorcycle graph (CAD
 // 2014, section 5), whose point is that partitions whose boundaries follow the feature curves fit
 // better, because a smooth bicubic patch cannot follow a sharp crease inside it.
 //

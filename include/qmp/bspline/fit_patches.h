@@ -1,5 +1,5 @@
 // One uniform bicubic B-spline surface per patch of a structured partition, as in section 5
-// ("B-spline Surface Fitting") of Gunpinar et al., Feature-aware partitions from the motorcycle
+// ("B-spline Surface Fitting") of Gunpinar et al., Feature-aware partitions from motorcycle
 // graph (CAD 2014).
 //
 // The quads of a field-aligned quad mesh have nearly equal edge lengths, so the paper gives the
