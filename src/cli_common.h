@@ -59,6 +59,16 @@ struct Partition_options {
   double rho = 0.4;  // feature edges, for the feature coverage: theta > rho
   qmp::Flip_search search = qmp::Flip_search::greedy;
   unsigned seed = 0;
+  qmp::Feature_curve_options curves;  // fc; its rho is `rho` above
+  bool remove_flat = false;            // fc: flat path removal
+  qmp::Removal_options removal;
+};
+
+/// The columns of the paper's evaluation table, for `fc`: T-junctions and patches before flat path
+/// removal, after it without and with the smoothness criterion; times of each step (ms).
+struct Paper_table {
+  std::size_t n_t1 = 0, n_s1 = 0, n_t2 = 0, n_s2 = 0, n_t3 = 0, n_s3 = 0;
+  double t_fc = 0, t_sc = 0, t_pf = 0, t_r = 0, t_t = 0;
 };
 
 /// What one stage (MCG, SC, PF) gave.
@@ -89,8 +99,12 @@ struct Partition_outcome {
   qmp::Path_cost_parameters cost_parameters;
   std::vector<std::pair<std::string, double>> timings_ms;  // by step, in order
   std::vector<Stage_result> stages;
-  qmp::Flip_statistics flips;  // for pf
+  qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
+  std::vector<qmp::internal::Feature_curve_record> feature_curves;  // for fc
+  bool has_removal = false;
+  qmp::Removal_statistics removal;
+  Paper_table table;  // for fc
 };
 
 /// Reads `input`, partitions it and checks the result.

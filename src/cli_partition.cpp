@@ -52,8 +52,16 @@ const char* const partition_options_help =
     "    --alpha A            weight of flat edges in the path cost F = -C + A D (default 0.4)\n"
     "    --epsilon E          an edge with dihedral angle <= E is flat (default 1.0; 0.2 for smooth models)\n"
     "    --rho R              feature edges, for the reported feature coverage: angle > R (default 0.4)\n"
+    "                         fc: feature curves as extra seeds, speed control, path flipping\n"
+    "                         (the paper's full method)\n"
     "    --search greedy|random  path flipping search (default greedy)\n"
-    "    --seed N             seed of the random search (default 0)\n";
+    "    --seed N             seed of the random search (default 0)\n"
+    "    --tau T              fc: feature curves shorter than T edges are discarded (default 15)\n"
+    "    --no-tagging         fc: keep the sharp edges alongside a feature curve\n"
+    "    --remove-flat        fc: then remove flat paths (cost > eta), costliest first\n"
+    "    --eta H              the cost above which a path is flat (default 0)\n"
+    "    --smooth-angle P     removal is undone where it would leave a kink above P degrees (default 25)\n"
+    "    --no-smoothness      no smoothness criterion\n";
 
 namespace {
 
@@ -79,14 +87,28 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   };
   if (a == "--method") {
     options.method = value();
-    if (options.method != "mcg" && options.method != "sc" && options.method != "pf")
-      throw Usage_error("unknown method '" + options.method + "' (available: mcg, sc, pf)");
+    if (options.method != "mcg" && options.method != "sc" && options.method != "pf" && options.method != "fc")
+      throw Usage_error("unknown method '" + options.method + "' (available: mcg, sc, pf, fc)");
   } else if (a == "--alpha") {
     options.cost.alpha = parse_number(a, value());
   } else if (a == "--epsilon") {
     options.cost.epsilon = parse_number(a, value());
   } else if (a == "--rho") {
-    options.rho = parse_number(a, value());
+    options.rho = options.curves.rho = parse_number(a, value());
+  } else if (a == "--tau") {
+    const double t = parse_number(a, value());
+    if (t < 1 || t != std::floor(t)) throw Usage_error("option --tau needs a positive integer");
+    options.curves.tau = static_cast<std::size_t>(t);
+  } else if (a == "--no-tagging") {
+    options.curves.tagging = false;
+  } else if (a == "--remove-flat") {
+    options.remove_flat = true;
+  } else if (a == "--eta") {
+    options.removal.eta = parse_number(a, value());
+  } else if (a == "--smooth-angle") {
+    options.removal.smooth_angle = parse_number(a, value()) * 3.14159265358979323846 / 180;
+  } else if (a == "--no-smoothness") {
+    options.removal.smoothness = false;
   } else if (a == "--search") {
     const std::string& s = value();
     if (s == "greedy")
@@ -147,13 +169,51 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
     ms += lap("cut_sc");
     stage("sc", ms);
   }
-  if (options.method == "pf") {
-    qmp::Flip_options flip;
-    flip.cost = options.cost;
-    flip.search = options.search;
-    flip.random_seed = options.seed;
+  qmp::Flip_options flip;
+  flip.cost = options.cost;
+  flip.search = options.search;
+  flip.random_seed = options.seed;
+  if (options.method == "pf" || options.method == "fc") {
     out.flips = mg.flip_paths(flip);
     stage("pf", lap("flip"));
+  }
+  if (options.method == "fc") {
+    Paper_table& t = out.table;
+    mg.clear_paths();
+    mg.add_extraordinary_seeds();
+    mg.add_feature_curves(options.curves);
+    t.t_fc = lap("feature_curves");
+    mg.trace(qmp::Dihedral_speed());
+    mg.cut_non_disk_regions();
+    t.t_sc = lap("trace_fc");
+    out.flips = mg.flip_paths(flip);
+    t.t_pf = lap("flip_fc");
+    stage("fc", t.t_fc + t.t_sc + t.t_pf);
+    out.feature_curves = mg.feature_curve_records();
+    qmp::Partition_statistics st = mg.statistics();
+    t.n_t1 = t.n_t2 = t.n_t3 = st.t_junctions;
+    t.n_s1 = t.n_s2 = t.n_s3 = st.patches;
+    if (options.remove_flat) {
+      out.has_removal = true;
+      qmp::Removal_options removal = options.removal;
+      removal.cost = options.cost;
+      // the other variant of the smoothness criterion, on a copy, for the paper's table
+      qmp::Removal_options other = removal;
+      other.smoothness = !removal.smoothness;
+      qmp::Motorcycle_graph<Mesh> variant(mg);
+      variant.remove_flat_paths(other);
+      lap("removal_variant");
+      out.removal = mg.remove_flat_paths(removal);
+      t.t_r = lap("removal");
+      stage("removal", t.t_r);
+      const qmp::Partition_statistics with = removal.smoothness ? mg.statistics() : variant.statistics();
+      const qmp::Partition_statistics without = removal.smoothness ? variant.statistics() : mg.statistics();
+      t.n_t2 = without.t_junctions;
+      t.n_s2 = without.patches;
+      t.n_t3 = with.t_junctions;
+      t.n_s3 = with.patches;
+    }
+    t.t_t = t.t_fc + t.t_sc + t.t_pf + t.t_r;
   }
 
   mg.patch_labels(out.face_patch);

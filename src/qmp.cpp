@@ -112,7 +112,30 @@ Json report_json(const std::string& input, const Partition_options& options, con
                       {"feature_coverage", st.coverage.covered},
                       {"ms", st.ms}});
   report["stages"] = std::move(stages);
-  if (options.method == "pf")
+  if (options.method == "fc") {
+    Json curves = Json::array();
+    for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
+    report["feature_curves"] = std::move(curves);
+    const Paper_table& t = r.table;
+    report["paper_table"] = {{"N_t1", t.n_t1}, {"N_s1", t.n_s1}, {"N_t2", t.n_t2}, {"N_s2", t.n_s2},
+                             {"N_t3", t.n_t3}, {"N_s3", t.n_s3}, {"t_FC_ms", t.t_fc}, {"t_SC_ms", t.t_sc},
+                             {"t_PF_ms", t.t_pf}, {"t_R_ms", t.t_r}, {"t_T_ms", t.t_t}};
+    report["parameters"]["rho"] = options.curves.rho;
+    report["parameters"]["tau"] = options.curves.tau;
+    report["parameters"]["tagging"] = options.curves.tagging;
+    report["parameters"]["remove_flat"] = options.remove_flat;
+    if (r.has_removal) {
+      report["parameters"]["eta"] = options.removal.eta;
+      report["parameters"]["smoothness"] = options.removal.smoothness;
+      report["parameters"]["smooth_angle_degrees"] = options.removal.smooth_angle * 180 / 3.14159265358979323846;
+      report["flat_path_removal"] = {{"removed", r.removal.removed},
+                                     {"tried", r.removal.tried},
+                                     {"rejected_cost", r.removal.rejected_cost},
+                                     {"rejected_kink", r.removal.rejected_kink},
+                                     {"rejected_structure", r.removal.rejected_structure}};
+    }
+  }
+  if (options.method == "pf" || options.method == "fc")
     report["path_flipping"] = {{"iterations", r.flips.iterations},
                                {"candidates_evaluated", r.flips.candidates_evaluated},
                                {"cost_before", r.flips.cost_before},
@@ -164,7 +187,15 @@ int run_partition(const std::vector<std::string>& args) {
       std::cout << "  stage " << st.name << ": G_W = " << st.cost << ", " << st.patches << " patches, "
                 << st.t_junctions << " T-junctions, feature coverage " << st.coverage.covered << ", " << st.ms
                 << " ms\n";
-    if (options.method == "pf")
+    if (options.method == "fc") {
+      const Paper_table& t = r.table;
+      std::cout << "  feature curves: " << r.feature_curves.size() << "; N_t1/N_s1 " << t.n_t1 << "/" << t.n_s1;
+      if (r.has_removal)
+        std::cout << ", after flat path removal N_t2/N_s2 " << t.n_t2 << "/" << t.n_s2 << " (no smoothness), N_t3/N_s3 "
+                  << t.n_t3 << "/" << t.n_s3 << " (smoothness)";
+      std::cout << "\n";
+    }
+    if (options.method == "pf" || options.method == "fc")
       std::cout << "  path flipping: " << r.flips.iterations << " flips, " << r.flips.candidates_evaluated
                 << " candidates evaluated\n";
     std::cout << "every patch is a grid disk (checked)\n";

@@ -15,6 +15,8 @@
 
 #include <qmp/cut_non_disk_regions.h>
 #include <qmp/dihedral_angles.h>
+#include <qmp/feature_curves.h>
+#include <qmp/remove_flat_paths.h>
 #include <qmp/path_cost.h>
 #include <qmp/path_flipping.h>
 #include <qmp/speed_control.h>
@@ -68,6 +70,13 @@ class Motorcycle_graph {
   using edge_descriptor = typename Graph_traits::edge_descriptor;
   using face_descriptor = typename Graph_traits::face_descriptor;
   using Point_3 = typename GeomTraits::Point_3;
+
+  /// A feature curve: its vertices (for type 2 the extraordinary end first; a closed curve repeats
+  /// its first vertex at the end) and its type.
+  struct Feature_curve {
+    std::vector<vertex_descriptor> vertices;
+    Feature_curve_type type;
+  };
 
   /// A path: a straight chain of mesh edges, from its seed vertex to its end vertex.
   struct Path {
@@ -160,10 +169,88 @@ class Motorcycle_graph {
     run_engine(internal::Time_table_speed{&travel_time_});
   }
 
+  /// Extracts the feature curves (feature_curves.h) and adds them as paths traced from the start,
+  /// with particles placed at their free ends; `trace()` then moves those with the others. Call
+  /// after `add_extraordinary_seeds()` (or instead of it) and before `trace()`. Returns the curves.
+  std::vector<Feature_curve> add_feature_curves(const Feature_curve_options& options = Feature_curve_options()) {
+    std::vector<char> sharp(topology_.number_of_edges(), 0);
+    for (int e = 0; e < topology_.number_of_edges(); ++e) sharp[e] = is_feature_edge(e, options.rho);
+    const std::vector<internal::Feature_curve_record> curves =
+        internal::extract_feature_curves(topology_, sharp, dihedral_angles(), options);
+    std::vector<Feature_curve> result;
+    for (const internal::Feature_curve_record& c : curves) {
+      const Path_kind kind = c.type == Feature_curve_type::type1   ? Path_kind::feature_type1
+                             : c.type == Feature_curve_type::type2 ? Path_kind::feature_type2
+                             : c.type == Feature_curve_type::type3 ? Path_kind::feature_type3
+                                                                   : Path_kind::feature_closed;
+      // the curve, traced from the start
+      const int p = state_.new_path(c.vertices.front(), kind, 0.);
+      internal::Path_record& r = state_.paths[p];
+      for (std::size_t k = 1; k < c.vertices.size(); ++k) {
+        const int h = halfedge_between(c.vertices[k - 1], c.vertices[k]);
+        if (k == 1) r.first_halfedge = h;
+        r.vertices.push_back(c.vertices[k]);
+        r.times.push_back(0.);
+        state_.edge_path[h >> 1] = p;
+      }
+      r.fixed_edges = r.number_of_edges();
+      r.end = c.type == Feature_curve_type::closed ? Path_end::t_junction
+              : topology_.on_border[r.last()]      ? Path_end::boundary
+              : topology_.is_extraordinary(r.last()) ? Path_end::extraordinary
+                                                     : Path_end::t_junction;
+      for (int v : c.vertices) state_.vertex_time[v] = 0.;
+      // particles from the free ends
+      if (c.free_last) {
+        r.free_end = true;
+        pending_.push_back({p, topology_.straight(halfedge_between(c.vertices[c.vertices.size() - 2], c.vertices.back()))});
+      }
+      if (c.free_first) {
+        const int q = state_.new_path(c.vertices.front(), kind, 0.);
+        pending_.push_back({q, topology_.straight(halfedge_between(c.vertices[1], c.vertices[0]))});
+      }
+      Feature_curve fc{{}, c.type};
+      for (int v : c.vertices) fc.vertices.push_back(vertices_[v]);
+      result.push_back(std::move(fc));
+      feature_curves_.push_back(c);
+    }
+    return result;
+  }
+
+  /// The feature curves added by `add_feature_curves()`, in the internal numbering.
+  const std::vector<internal::Feature_curve_record>& feature_curve_records() const { return feature_curves_; }
+
+  /// Flat path removal (remove_flat_paths.h) on the current paths, with the speeds of the last
+  /// `trace()` for the paths it resumes.
+  Removal_statistics remove_flat_paths(const Removal_options& options = Removal_options()) {
+    const Seed_order seed_order{this};
+    auto kink = [this, &options](int v, int h) {
+      // the outgoing halfedges before and after h around v
+      int before = h;
+      while (topology_.next_around_source(before) != h) before = topology_.next_around_source(before);
+      const int after = topology_.next_around_source(h);
+      const auto d1 = traits_.construct_vector_3_object()(points_[topology_.target[before]], points_[v]);
+      const auto d2 = traits_.construct_vector_3_object()(points_[v], points_[topology_.target[after]]);
+      return dihedral_angle_exceeds(d1, d2, options.smooth_angle, traits_);
+    };
+    Removal_statistics stats;
+    if (travel_time_.empty()) {
+      internal::Flat_path_remover<Constant_speed, Seed_order> remover(topology_, state_, dihedral_angles(), Constant_speed(),
+                                                                      seed_order, options.cost);
+      stats = remover.run(options, kink);
+    } else {
+      internal::Flat_path_remover<internal::Time_table_speed, Seed_order> remover(
+          topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order, options.cost);
+      stats = remover.run(options, kink);
+    }
+    drop_empty_paths();
+    return stats;
+  }
+
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
     state_ = internal::Tracing_state(topology_);
     pending_.clear();
+    feature_curves_.clear();
   }
 
   /// The PF operation alone, at the vertex `position` (>= 1) of path `path`: truncates the path
@@ -385,6 +472,12 @@ class Motorcycle_graph {
     drop_empty_paths();
   }
 
+  int halfedge_between(int a, int b) const {
+    int h = topology_.out[a];
+    while (topology_.target[h] != b) h = topology_.next_around_source(h);
+    return h;
+  }
+
   double edge_length(int e) const {
     return std::sqrt(CGAL::to_double(traits_.compute_squared_distance_3_object()(
         points_[topology_.target[2 * e]], points_[topology_.target[2 * e + 1]])));
@@ -437,6 +530,7 @@ class Motorcycle_graph {
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
   std::vector<double> travel_time_;    // per edge, of the last trace; empty for Constant_speed
   mutable std::vector<double> theta_;  // dihedral angles, on first use
+  std::vector<internal::Feature_curve_record> feature_curves_;
 };
 
 }  // namespace qmp

@@ -37,8 +37,10 @@
 
 namespace qmp {
 
-/// What a path traces: the motorcycle graph proper, or a cut added to make every patch a disk.
-enum class Path_kind { extraordinary, cut };
+/// What a path traces: the motorcycle graph proper (from an extraordinary vertex), a feature curve
+/// of one of the paper's types (section 4.3) with the tracing that continues it, or a cut added to
+/// make every patch a disk.
+enum class Path_kind { extraordinary, cut, feature_type1, feature_type2, feature_type3, feature_closed };
 
 /// How a path ended.
 enum class Path_end {
@@ -53,6 +55,10 @@ inline const char* to_string(Path_kind k) {
   switch (k) {
     case Path_kind::extraordinary: return "extraordinary";
     case Path_kind::cut: return "cut";
+    case Path_kind::feature_type1: return "feature_type1";
+    case Path_kind::feature_type2: return "feature_type2";
+    case Path_kind::feature_type3: return "feature_type3";
+    case Path_kind::feature_closed: return "feature_closed";
   }
   return "?";
 }
@@ -87,6 +93,8 @@ struct Path_record {
   int first_halfedge = -1;  // the seed edge, from the seed vertex
   int lost_halfedge = -1;   // for a particle stopped inside an edge kept by the other one: that edge,
                             // from the path's last vertex (path flipping resumes it from there)
+  std::size_t fixed_edges = 0;  // leading edges that are a feature curve: never flipped nor removed
+  bool free_end = false;        // a feature curve whose particle starts at its last vertex
 
   int seed() const { return vertices.front(); }
   int last() const { return vertices.back(); }

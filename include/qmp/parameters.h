@@ -20,7 +20,9 @@ namespace qmp {
 enum class Method {
   mcg,  ///< plain motorcycle graph (Eppstein et al. 2008): equal speeds, canonical
   sc,   ///< speed control: particles move at the dihedral angle of their next edge (section 4.1)
-  pf    ///< speed control, then greedy (or random) path flipping (section 4.2)
+  pf,   ///< speed control, then greedy (or random) path flipping (section 4.2)
+  fc    ///< feature curves as extra seeds, speed control, path flipping (section 4.3): the paper's
+        ///< full method; with `remove_flat_paths(true)`, flat path removal after it (section 5)
 };
 
 namespace internal_np {
@@ -31,6 +33,13 @@ enum epsilon_t { epsilon };
 enum min_speed_t { min_speed };
 enum speed_map_t { speed_map };
 enum flip_search_t { flip_search };
+enum rho_t { rho };
+enum tau_t { tau };
+enum tagging_t { tagging };
+enum remove_flat_paths_t { remove_flat_paths };
+enum eta_t { eta };
+enum smoothness_t { smoothness };
+enum smooth_angle_t { smooth_angle };
 }  // namespace internal_np
 
 /// A pack of named parameters; see the comment at the top of this file.
@@ -54,6 +63,13 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::min_speed_t, min_speed)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::speed_map_t, speed_map)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::flip_search_t, flip_search)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::rho_t, rho)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::tau_t, tau)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::tagging_t, tagging)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::remove_flat_paths_t, remove_flat_paths)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::eta_t, eta)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smoothness_t, smoothness)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smooth_angle_t, smooth_angle)
 
   // CGAL's parameters, returning qmp packs so that qmp's parameters can follow them.
 #define CGAL_add_named_parameter(X, Y, Z) QMP_ADD_NAMED_PARAMETER(CGAL::internal_np::X, Z)
@@ -96,6 +112,20 @@ QMP_FREE_NAMED_PARAMETER(min_speed_t, min_speed)
 QMP_FREE_NAMED_PARAMETER(speed_map_t, speed_map)
 /// `Flip_search::greedy` (default) or `Flip_search::random` (seeded by `random_seed`).
 QMP_FREE_NAMED_PARAMETER(flip_search_t, flip_search)
+/// Feature curves: an edge is sharp if theta > rho (default 0.4 rad).
+QMP_FREE_NAMED_PARAMETER(rho_t, rho)
+/// Feature curves shorter than tau edges are discarded (default 15).
+QMP_FREE_NAMED_PARAMETER(tau_t, tau)
+/// Feature curves: drop the sharp edges alongside a kept curve (default true).
+QMP_FREE_NAMED_PARAMETER(tagging_t, tagging)
+/// Run flat path removal after `Method::fc` (default false).
+QMP_FREE_NAMED_PARAMETER(remove_flat_paths_t, remove_flat_paths)
+/// Flat path removal removes paths with F(W) > eta (default 0).
+QMP_FREE_NAMED_PARAMETER(eta_t, eta)
+/// Flat path removal: the boundary smoothness criterion (default true).
+QMP_FREE_NAMED_PARAMETER(smoothness_t, smoothness)
+/// The angle P of the smoothness criterion, radians (default 25 degrees).
+QMP_FREE_NAMED_PARAMETER(smooth_angle_t, smooth_angle)
 #undef QMP_FREE_NAMED_PARAMETER
 
 // Every CGAL parameter can start a qmp pack too.

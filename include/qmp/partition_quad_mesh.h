@@ -26,6 +26,9 @@ namespace qmp {
 ///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} the seed of the random search, default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{number_of_iterations} the most flips applied, default unbounded \cgalParamNEnd
+///   \cgalParamNBegin{rho, tau, tagging} feature curve extraction for `Method::fc` (0.4, 15, true) \cgalParamNEnd
+///   \cgalParamNBegin{remove_flat_paths} flat path removal after `Method::fc` (default false) \cgalParamNEnd
+///   \cgalParamNBegin{eta, smoothness, smooth_angle} its parameters (0, true, 25 degrees) \cgalParamNEnd
 ///   \cgalParamNBegin{cut_non_disk_regions} `true` (default): cut the regions that the tracing leaves
 ///     as annuli, tori or pinched disks; with `false` such regions are returned as they are and the
 ///     partition may not be structured \cgalParamNEnd
@@ -50,6 +53,13 @@ Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_p
 
   Motorcycle_graph<FaceGraph, VPM, Traits> mg(g, np);
   mg.add_extraordinary_seeds();
+  if (method == Method::fc) {
+    Feature_curve_options fc;
+    fc.rho = choose_parameter(get_parameter(np, internal_np::rho), fc.rho);
+    fc.tau = choose_parameter(get_parameter(np, internal_np::tau), fc.tau);
+    fc.tagging = choose_parameter(get_parameter(np, internal_np::tagging), fc.tagging);
+    mg.add_feature_curves(fc);
+  }
   if (method == Method::mcg) {
     mg.trace();
   } else if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, internal_np::speed_map_t>::value) {
@@ -58,15 +68,25 @@ Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_p
     mg.trace(Dihedral_speed{choose_parameter(get_parameter(np, internal_np::min_speed), 0.01)});
   }
   if (cut) mg.cut_non_disk_regions();
-  if (method == Method::pf) {
+  Path_cost_parameters cost;
+  cost.alpha = choose_parameter(get_parameter(np, internal_np::alpha), cost.alpha);
+  cost.epsilon = choose_parameter(get_parameter(np, internal_np::epsilon), cost.epsilon);
+  if (method == Method::pf || method == Method::fc) {
     Flip_options options;
-    options.cost.alpha = choose_parameter(get_parameter(np, internal_np::alpha), options.cost.alpha);
-    options.cost.epsilon = choose_parameter(get_parameter(np, internal_np::epsilon), options.cost.epsilon);
+    options.cost = cost;
     options.search = choose_parameter(get_parameter(np, internal_np::flip_search), Flip_search::greedy);
     options.random_seed = choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), 0u);
     options.max_iterations = choose_parameter(get_parameter(np, CGAL::internal_np::number_of_iterations),
                                               options.max_iterations);
     mg.flip_paths(options);
+  }
+  if (method == Method::fc && choose_parameter(get_parameter(np, internal_np::remove_flat_paths), false)) {
+    Removal_options removal;
+    removal.cost = cost;
+    removal.eta = choose_parameter(get_parameter(np, internal_np::eta), removal.eta);
+    removal.smoothness = choose_parameter(get_parameter(np, internal_np::smoothness), removal.smoothness);
+    removal.smooth_angle = choose_parameter(get_parameter(np, internal_np::smooth_angle), removal.smooth_angle);
+    mg.remove_flat_paths(removal);
   }
   mg.output_partition(face_patch);
   if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, CGAL::internal_np::edge_is_constrained_t>::value) {

@@ -161,7 +161,9 @@ class Path_flipper {
   bool flip(int path, int position) {
     if (path < 0 || static_cast<std::size_t>(path) >= s_.paths.size()) return false;
     const Path_record& w = s_.paths[path];
-    if (position < 1 || static_cast<std::size_t>(position) >= w.vertices.size() || m_.is_extraordinary(w.last()))
+    if (position < 1 || static_cast<std::size_t>(position) >= w.vertices.size() ||
+        static_cast<std::size_t>(position) < w.fixed_edges || w.fixed_edges == w.number_of_edges() ||
+        m_.is_extraordinary(w.last()))
       return false;
     enumerate();
     apply(Candidate{path, position});
@@ -173,7 +175,7 @@ class Path_flipper {
     return true;
   }
 
- private:
+ protected:
   struct Candidate {
     int path;
     int position;  // k: truncate after vertices[k]
@@ -222,8 +224,9 @@ class Path_flipper {
     std::vector<Candidate> result;
     for (std::size_t p = 0; p < s_.paths.size(); ++p) {
       const Path_record& w = s_.paths[p];
-      if (w.kind == Path_kind::cut || m_.is_extraordinary(w.last())) continue;
-      for (std::size_t k = 1; k < w.vertices.size(); ++k) {
+      // cuts keep every region a disk; a path that is all feature curve is fixed
+      if (w.kind == Path_kind::cut || w.fixed_edges == w.number_of_edges() || m_.is_extraordinary(w.last())) continue;
+      for (std::size_t k = std::max<std::size_t>(1, w.fixed_edges); k < w.vertices.size(); ++k) {
         const std::vector<int>& e = ending_at_[w.vertices[k]];
         if (std::any_of(e.begin(), e.end(), [&](int q) { return q != static_cast<int>(p); }))
           result.push_back(Candidate{static_cast<int>(p), static_cast<int>(k)});
@@ -288,6 +291,14 @@ class Path_flipper {
         if (s_.edge_path[e] == -1) {
           launches.push_back({q, r.lost_halfedge, r.times.back()});
           touched_edges_.push_back(e);
+        }
+      } else if (r.number_of_edges() <= r.fixed_edges) {
+        // a feature curve whose particle had not left its free end (its first edge was taken):
+        // start it again from there
+        const int v = r.last();
+        if (r.free_end && r.vertices.size() >= 2 && m_.is_regular_interior(v)) {
+          const int h = m_.straight(halfedge_between(r.vertices[r.vertices.size() - 2], v));
+          if (s_.edge_path[h >> 1] == -1) launches.push_back({q, h, r.times.back()});
         }
       } else if (r.vertices.size() >= 2) {
         const int h = halfedge_between(r.vertices[r.vertices.size() - 2], r.vertices.back());
