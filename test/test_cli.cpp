@@ -129,6 +129,34 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method sc --search random --seed 3 --quiet").status, 0);
 }
 
+TEST(Cli, FeatureCurvesAndFlatPathRemoval) {
+  const auto d = scratch_dir();
+  const auto off = d / "bracket.off", json = d / "fc.json";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
+  const Cli_run r = run_qmp("partition " + off.string() + " --method fc --tau 4 --remove-flat --smooth-angle 30 --report " +
+                            json.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  std::vector<std::string> names;
+  for (const auto& st : report["stages"]) names.push_back(st["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"mcg", "sc", "pf", "fc", "removal"}));
+  ASSERT_FALSE(report["feature_curves"].empty());
+  std::set<std::string> kinds;
+  for (const auto& p : report["paths"]) kinds.insert(p["kind"]);
+  for (const auto& c : report["feature_curves"]) {
+    EXPECT_GE(c["vertices"].size(), 5u);
+    const std::string type = c["type"];
+    EXPECT_TRUE(kinds.count("feature_" + type)) << type;
+  }
+  for (const char* key : {"N_t1", "N_s1", "N_t2", "N_s2", "N_t3", "N_s3", "t_FC_ms", "t_SC_ms", "t_PF_ms", "t_R_ms", "t_T_ms"})
+    EXPECT_TRUE(report["paper_table"].contains(key)) << key;
+  EXPECT_EQ(report["paper_table"]["N_s3"], report["patches"]);
+  EXPECT_LE(report["paper_table"]["N_s2"].get<int>(), report["paper_table"]["N_s1"].get<int>());
+  EXPECT_NEAR(report["parameters"]["smooth_angle_degrees"].get<double>(), 30, 1e-9);
+  EXPECT_TRUE(report["flat_path_removal"].contains("removed"));
+  EXPECT_EQ(run_qmp("partition " + off.string() + " --method fc --tau 0").status, 2);
+}
+
 TEST(Cli, InvalidInputFailsAndWritesNothing) {
   const auto d = scratch_dir();
   const auto bad = d / "triangle.off";

@@ -60,6 +60,25 @@ TEST_P(SharedMesh, SpeedControlAndPathFlippingAreStructuredPartitions) {
   (void)mcg_cost;
 }
 
+TEST_P(SharedMesh, FeatureCurvesAndFlatPathRemovalAreStructuredPartitions) {
+  Mesh m;
+  qmp::IO::read_quad_mesh(GetParam().string(), m);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  mg.add_feature_curves();
+  mg.trace(qmp::Dihedral_speed());
+  mg.cut_non_disk_regions();
+  mg.flip_paths();
+  EXPECT_TRUE(is_valid(mg, m)) << "after feature curves";
+  qmp::Motorcycle_graph<Mesh> without(mg);
+  qmp::Removal_options r;
+  r.smoothness = false;
+  without.remove_flat_paths(r);
+  EXPECT_TRUE(is_valid(without, m)) << "after flat path removal without smoothness";
+  mg.remove_flat_paths();
+  EXPECT_TRUE(is_valid(mg, m)) << "after flat path removal";
+}
+
 INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh, ::testing::ValuesIn(shared_mesh_files()),
                          [](const ::testing::TestParamInfo<std::filesystem::path>& info) {
                            std::string name = info.param.parent_path().filename().string() + "_" + info.param.stem().string();

@@ -16,7 +16,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -63,16 +65,69 @@ inline bool parse_index(const std::string& t, long long& value) {
   return end != begin && (*end == '\0' || *end == '/') && errno == 0;
 }
 
+// The parsers below split each line in place: a token is a view into the line (no string, no
+// stream per line), numbers are converted with std::from_chars and, when it does not take the whole
+// token (a leading '+', hexadecimal, out of range...), with strtod / strtoll as before, so that
+// what is accepted and the values read are unchanged. On meshes of millions of quads this is
+// several times faster than a std::istringstream per line.
+struct Token {
+  const char* begin;
+  const char* end;
+  std::size_t size() const { return static_cast<std::size_t>(end - begin); }
+  std::string str() const { return std::string(begin, end); }
+  bool operator==(const char* s) const {
+    const std::size_t n = std::strlen(s);
+    return size() == n && std::memcmp(begin, s, n) == 0;
+  }
+  bool operator!=(const char* s) const { return !(*this == s); }
+};
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; }
+
+// The tokens of `line` as `tokens()` gives them: whitespace-separated, up to a token starting with '#'.
+inline void split_tokens(const std::string& line, std::vector<Token>& result) {
+  result.clear();
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  for (;;) {
+    while (p != end && is_space(*p)) ++p;
+    if (p == end || *p == '#') return;
+    const char* b = p;
+    while (p != end && !is_space(*p)) ++p;
+    result.push_back(Token{b, p});
+  }
+}
+
+// `parse_double` on a token of a line: the token is followed by whitespace or the line's end.
+inline bool parse_double(const Token& t, double& value) {
+  const std::from_chars_result r = std::from_chars(t.begin, t.end, value);
+  if (r.ec == std::errc() && r.ptr == t.end) return true;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(t.begin, &end);
+  return end != t.begin && end == t.end;
+}
+
+inline bool parse_index(const Token& t, long long& value) {
+  const std::from_chars_result r = std::from_chars(t.begin, t.end, value);
+  if (r.ec == std::errc() && (r.ptr == t.end || *r.ptr == '/')) return true;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtoll(t.begin, &end, 10);
+  return end != t.begin && (end == t.end || *end == '/') && errno == 0;
+}
+
 template <typename Point>
 void read_off(std::istream& in, const std::string& file, std::vector<Point>& points,
               std::vector<std::vector<std::size_t>>& polygons) {
   std::string line;
   std::size_t line_number = 0;
-  std::vector<std::string> t;
+  std::vector<Token> t;
+  t.reserve(16);
   auto next_line = [&]() {  // next line with content; false at end of file
     while (std::getline(in, line)) {
       ++line_number;
-      t = tokens(line);
+      split_tokens(line, t);
       if (!t.empty()) return true;
     }
     return false;
@@ -81,19 +136,21 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
   // Header: OFF and its variants (COFF, NOFF, CNOFF, STOFF, ...), possibly written "N OFF", possibly
   // followed by the counts on the same line.
   std::size_t first = 0;
-  std::string header = t[0];
+  std::string header = t[0].str();
   if (header.size() == 1 && t.size() > 1 && t[1] == "OFF") {  // "N OFF" as some tools write it
-    header += t[1];
+    header += t[1].str();
     first = 1;
   }
   if (header.size() < 3 || header.compare(header.size() - 3, 3, "OFF") != 0)
     throw file_error(file, line_number, "not an OFF file: the first line should be 'OFF', it is '" + line + "'");
   if (header.find("4") != std::string::npos || header.find("n") == 0)
     throw file_error(file, line_number, "OFF variant '" + header + "' (not 3D) is not supported");
-  std::vector<std::string> counts(t.begin() + static_cast<std::ptrdiff_t>(first) + 1, t.end());
+  std::vector<Token> counts(t.begin() + static_cast<std::ptrdiff_t>(first) + 1, t.end());
+  std::string counts_line;  // the tokens of `counts` point into it when they are on their own line
   if (counts.empty()) {
     if (!next_line()) throw file_error(file, line_number, "the file ends before the vertex and face counts");
-    counts = t;
+    counts_line = line;
+    split_tokens(counts_line, counts);
   }
   long long nv = -1, nf = -1;
   if (counts.size() < 2 || !parse_index(counts[0], nv) || !parse_index(counts[1], nf) || nv < 0 || nf < 0)
@@ -128,10 +185,11 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
     long long k = -1;
     if (!parse_index(t[0], k) || k < 0) {
       std::ostringstream out;
-      out << "face " << i << ": expected a vertex count, found '" << t[0] << "'";
+      out << "face " << i << ": expected a vertex count, found '" << t[0].str() << "'";
       throw file_error(file, line_number, out.str());
     }
     std::vector<std::size_t> polygon;
+    polygon.reserve(static_cast<std::size_t>(std::min<long long>(k, 64)));
     std::size_t next_token = 1;
     while (static_cast<long long>(polygon.size()) < k) {
       if (next_token == t.size()) {
@@ -141,7 +199,7 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
       long long index = -1;
       if (!parse_index(t[next_token], index) || index < 0) {
         std::ostringstream out;
-        out << "face " << i << ": '" << t[next_token] << "' is not a vertex index";
+        out << "face " << i << ": '" << t[next_token].str() << "' is not a vertex index";
         throw file_error(file, line_number, out.str());
       }
       polygon.push_back(static_cast<std::size_t>(index));
@@ -158,9 +216,11 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
   polygons.clear();
   std::string line;
   std::size_t line_number = 0;
+  std::vector<Token> t;
+  t.reserve(16);
   while (std::getline(in, line)) {
     ++line_number;
-    const std::vector<std::string> t = tokens(line);
+    split_tokens(line, t);
     if (t.empty()) continue;
     if (t[0] == "v") {
       double x, y, z;
@@ -172,11 +232,12 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
       points.emplace_back(x, y, z);
     } else if (t[0] == "f") {
       std::vector<std::size_t> polygon;
+      polygon.reserve(t.size() - 1);
       for (std::size_t j = 1; j < t.size(); ++j) {
         long long index = 0;
         if (!parse_index(t[j], index) || index == 0) {
           std::ostringstream out;
-          out << "face " << polygons.size() << ": '" << t[j] << "' is not a vertex reference";
+          out << "face " << polygons.size() << ": '" << t[j].str() << "' is not a vertex reference";
           throw file_error(file, line_number, out.str());
         }
         // OBJ counts from 1; negative references count back from the last vertex read so far.
@@ -190,7 +251,7 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
         polygon.push_back(static_cast<std::size_t>(absolute));
       }
       polygons.push_back(std::move(polygon));
-    } else if (t[0].size() > 16 || !std::all_of(t[0].begin(), t[0].end(), [](unsigned char c) {
+    } else if (t[0].size() > 16 || !std::all_of(t[0].begin, t[0].end, [](unsigned char c) {
                  return std::isalnum(c) || c == '_';
                })) {
       throw file_error(file, line_number, "not an OBJ statement: '" + line + "'");

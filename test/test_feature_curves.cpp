@@ -1,0 +1,255 @@
+// Feature curves (types 1, 2, 3, closed) and flat path removal (paper, sections 4.3 and 5).
+#include "test_support.h"
+
+#include <qmp/IO/read_quad_mesh.h>
+#include <qmp/generators.h>
+#include <qmp/partition_quad_mesh.h>
+
+using namespace qmp_test;
+
+namespace {
+
+// Runs FC = feature curves + SC + cuts + PF on `m`.
+template <typename MG>
+std::vector<typename MG::Feature_curve> run_fc(MG& mg, const qmp::Feature_curve_options& o) {
+  mg.add_extraordinary_seeds();
+  auto curves = mg.add_feature_curves(o);
+  mg.trace(qmp::Dihedral_speed());
+  mg.cut_non_disk_regions();
+  mg.flip_paths();
+  return curves;
+}
+
+// Every edge of every curve is a patch boundary (on a path) after the pipeline.
+template <typename MG>
+::testing::AssertionResult curves_on_boundaries(const MG& mg) {
+  for (const auto& c : mg.feature_curve_records())
+    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
+      int h = mg.topology().out[c.vertices[k - 1]];
+      while (mg.topology().target[h] != c.vertices[k]) h = mg.topology().next_around_source(h);
+      if (mg.tracing_state().edge_path[h >> 1] == -1)
+        return ::testing::AssertionFailure() << "curve edge (" << c.vertices[k - 1] << ", " << c.vertices[k] << ") is on no path";
+    }
+  return ::testing::AssertionSuccess();
+}
+
+// A torus whose cross-section is a square of s x s quads per side: four sharp closed loops, no
+// extraordinary vertex.
+Mesh square_torus(int around, int s) {
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> quads;
+  const int profile = 4 * s;
+  auto corner = [&](int j) {  // the square profile, counter-clockwise in (radius, z)
+    const int side = j / s, t = j % s;
+    const double f = double(t) / s;
+    switch (side) {
+      case 0: return std::make_pair(2.0 + f, -0.5);
+      case 1: return std::make_pair(3.0, -0.5 + f);
+      case 2: return std::make_pair(3.0 - f, 0.5);
+      default: return std::make_pair(2.0, 0.5 - f);
+    }
+  };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < profile; ++j) {
+      const double a = 6.283185307179586 * i / around;
+      const auto [r, z] = corner(j);
+      points.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+  auto id = [&](int i, int j) { return static_cast<std::size_t>(((i + around) % around) * profile + (j + profile) % profile); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < profile; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  Mesh m;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, m);
+  return m;
+}
+
+}  // namespace
+
+TEST(FeatureCurves, CubeEdgesAreTwelveTypeOneCurves) {
+  const int k = 8;
+  Mesh m;
+  qmp::make_polycube(m, {{0, 0, 0}}, k);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  qmp::Feature_curve_options o;
+  o.tau = 4;
+  const auto curves = run_fc(mg, o);
+  ASSERT_EQ(curves.size(), 12u);
+  for (const auto& c : curves) {
+    EXPECT_EQ(c.type, qmp::Feature_curve_type::type1);
+    EXPECT_EQ(c.vertices.size(), static_cast<std::size_t>(k + 1));
+    EXPECT_TRUE(mg.is_extraordinary(c.vertices.front()));
+    EXPECT_TRUE(mg.is_extraordinary(c.vertices.back()));
+  }
+  EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_TRUE(curves_on_boundaries(mg));
+  EXPECT_EQ(mg.statistics().patches, 6u);
+  EXPECT_DOUBLE_EQ(mg.feature_coverage(0.4).covered, 1.0);
+  // shorter than tau: discarded
+  qmp::Motorcycle_graph<Mesh> none(m);
+  o.tau = k + 1;
+  EXPECT_TRUE(run_fc(none, o).empty());
+}
+
+TEST(FeatureCurves, SquareTorusHasFourClosedCurves) {
+  const Mesh m = square_torus(24, 3);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  qmp::Feature_curve_options o;
+  o.tau = 10;
+  const auto curves = run_fc(mg, o);
+  ASSERT_EQ(curves.size(), 4u);
+  for (const auto& c : curves) {
+    EXPECT_EQ(c.type, qmp::Feature_curve_type::closed);
+    EXPECT_EQ(c.vertices.size(), 25u);
+    EXPECT_EQ(c.vertices.front(), c.vertices.back());
+  }
+  EXPECT_TRUE(is_valid(mg, m)) << "the four annuli between the loops are cut";
+  EXPECT_TRUE(curves_on_boundaries(mg));
+  EXPECT_DOUBLE_EQ(mg.feature_coverage(0.4).covered, 1.0);
+  // without feature curves, no path follows the loops
+  qmp::Motorcycle_graph<Mesh> mcg(m);
+  mcg.add_extraordinary_seeds();
+  mcg.trace();
+  mcg.cut_non_disk_regions();
+  EXPECT_TRUE(is_valid(mcg, m));
+  EXPECT_LT(mcg.feature_coverage(0.4).covered, 1.0);
+}
+
+TEST(FeatureCurves, CreaseFromAnExtraordinaryVertexToTheBorderIsTypeTwo) {
+  // the staircase of cells folded along y = 1: the crease runs from the reentrant corner (2,1), a
+  // border vertex of valence 4, to the border at (0,1)
+  const int k = 4;
+  Mesh m;
+  make_planar_cells(m, {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {0, 2}}, k);
+  for (Mesh::Vertex_index v : m.vertices()) {
+    const Point p = m.point(v);
+    if (p.y() > 1) m.point(v) = Point(p.x(), 1 + (p.y() - 1) * std::cos(1.0), (p.y() - 1) * std::sin(1.0));
+  }
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  qmp::Feature_curve_options o;
+  o.tau = 4;
+  const auto curves = run_fc(mg, o);
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].type, qmp::Feature_curve_type::type2);
+  EXPECT_EQ(m.point(curves[0].vertices.front()), Point(2, 1, 0)) << "the extraordinary end first";
+  EXPECT_EQ(m.point(curves[0].vertices.back()), Point(0, 1, 0));
+  EXPECT_EQ(curves[0].vertices.size(), static_cast<std::size_t>(2 * k + 1));
+  EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_TRUE(curves_on_boundaries(mg));
+}
+
+TEST(FeatureCurves, FadingCreaseIsTypeThreeAndContinuesBothWays) {
+  // A 40 x 12 plate creased along y = 6, the crease growing from nothing at x = 5 to full at
+  // x = 15 and fading again from x = 25 to x = 35: the sharp part ends at ordinary interior
+  // vertices, and particles continue from both ends to the border.
+  std::vector<std::array<int, 2>> cells;
+  for (int x = 0; x < 40; ++x)
+    for (int y = 0; y < 12; ++y) cells.push_back({x, y});
+  Mesh m;
+  make_planar_cells(m, cells, 1);
+  for (Mesh::Vertex_index v : m.vertices()) {
+    const Point p = m.point(v);
+    const double g = std::clamp(std::min(p.x() - 5, 35 - p.x()) / 10, 0.0, 1.0);
+    m.point(v) = Point(p.x(), p.y(), 0.8 * g * std::abs(p.y() - 6));
+  }
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  qmp::Feature_curve_options o;
+  o.tau = 8;
+  const auto curves = run_fc(mg, o);
+  ASSERT_EQ(curves.size(), 1u);
+  const auto& c = curves[0];
+  EXPECT_EQ(c.type, qmp::Feature_curve_type::type3);
+  for (auto v : {c.vertices.front(), c.vertices.back()}) {
+    EXPECT_EQ(m.point(v).y(), 6);
+    EXPECT_GT(m.point(v).x(), 5);
+    EXPECT_LT(m.point(v).x(), 35);
+  }
+  EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_TRUE(curves_on_boundaries(mg));
+  // the line y = 6 is traced from border to border: two particles continued the curve
+  std::size_t on_line = 0;
+  for (const auto& p : mg.tracing_state().paths) {
+    if (p.kind != qmp::Path_kind::feature_type3) continue;
+    for (int v : p.vertices) on_line += mg.point(v).y() == 6;
+  }
+  EXPECT_EQ(on_line, 41u + 1u) << "41 vertices on the line, the seed of the second particle counted twice";
+  EXPECT_EQ(mg.statistics().patches, 2u);
+}
+
+TEST(FlatPathRemoval, SmoothnessCriterionKeepsBoundariesWhereAKinkWouldAppear) {
+  // The flat staircase, sheared into a chevron: every line across x = 1 bends by 62 degrees there,
+  // the border y = 0 and the line y = 2 included. The path down x = 1 from the reentrant corner
+  // (1,2) to the border at (1,0) separates patches whose merged sides would bend there.
+  const int k = 3;
+  Mesh m;
+  make_planar_cells(m, {{0, 0}, {1, 0}, {2, 0}, {0, 1}, {1, 1}, {0, 2}}, k);
+  for (Mesh::Vertex_index v : m.vertices()) {
+    const Point p = m.point(v);
+    m.point(v) = Point(p.x(), p.y() + 0.6 * std::abs(p.x() - 1), 0);
+  }
+  std::set<std::pair<Point, Point>> result[2];
+  bool down_x1_kept[2] = {false, false};
+  for (bool smooth : {false, true}) {
+    qmp::Motorcycle_graph<Mesh> mg(m);
+    run_fc(mg, qmp::Feature_curve_options());
+    const std::size_t before = mg.statistics().patches;
+    qmp::Removal_options r;
+    r.smoothness = smooth;
+    const qmp::Removal_statistics s = mg.remove_flat_paths(r);
+    EXPECT_TRUE(is_valid(mg, m)) << "no concave corner, no dangling path";
+    EXPECT_LT(s.cost_after, s.cost_before);
+    EXPECT_NEAR(s.cost_after, mg.cost(), 1e-9);
+    EXPECT_GT(s.removed, 0u);
+    EXPECT_LT(mg.statistics().patches, before);
+    if (smooth) EXPECT_GT(s.rejected_kink, 0u);
+    result[smooth] = traced_edges(mg);
+    for (const auto& p : mg.tracing_state().paths)
+      if (mg.point(p.seed()) == Point(1, 2, 0) && mg.point(p.last()) == Point(1, 0, 0)) down_x1_kept[smooth] = true;
+  }
+  EXPECT_NE(result[0], result[1]);
+  EXPECT_FALSE(down_x1_kept[0]) << "removed without the criterion";
+  EXPECT_TRUE(down_x1_kept[1]) << "the criterion keeps the boundary through the kink";
+}
+
+TEST(FlatPathRemoval, NeverLeavesAnInvalidPartition) {
+  std::vector<Mesh> meshes(3);
+  qmp::make_bracket(meshes[0]);
+  qmp::make_polycube(meshes[1], {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 4);
+  meshes[2] = square_torus(16, 2);
+  if (!shared_meshes().empty())
+    for (const char* f : {"paper/fandisk.off", "paper/drillhole.off", "cad/part_qf.obj", "boundary/mech_holes_qf.obj"}) {
+      meshes.emplace_back();
+      qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
+    }
+  for (const Mesh& m : meshes)
+    for (bool smooth : {false, true}) {
+      qmp::Motorcycle_graph<Mesh> mg(m);
+      qmp::Feature_curve_options o;
+      o.tau = 8;
+      run_fc(mg, o);
+      const std::size_t fixed_before = [&] {
+        std::size_t n = 0;
+        for (const auto& p : mg.tracing_state().paths) n += p.fixed_edges;
+        return n;
+      }();
+      qmp::Removal_options r;
+      r.smoothness = smooth;
+      mg.remove_flat_paths(r);
+      EXPECT_TRUE(is_valid(mg, m)) << num_faces(m) << " faces";
+      EXPECT_TRUE(curves_on_boundaries(mg)) << "feature-curve edges are never removed";
+      std::size_t fixed_after = 0;
+      for (const auto& p : mg.tracing_state().paths) fixed_after += p.fixed_edges;
+      EXPECT_EQ(fixed_after, fixed_before);
+    }
+}
+
+TEST(FeatureCurves, OneCallFunction) {
+  Mesh m;
+  qmp::make_bracket(m);
+  auto patch = m.add_property_map<Mesh::Face_index, int>("f:patch", 0).first;
+  const qmp::Partition_statistics fc =
+      qmp::partition_quad_mesh(m, patch, qmp::parameters::method(qmp::Method::fc).tau(4).remove_flat_paths(true));
+  EXPECT_TRUE(qmp::is_structured_partition(m, patch));
+  const qmp::Partition_statistics mcg = qmp::partition_quad_mesh(m, patch);
+  EXPECT_GT(fc.patches, 0u);
+  EXPECT_GT(mcg.patches, 0u);
+}
