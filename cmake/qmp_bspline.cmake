@@ -56,18 +56,9 @@ if(OpenCASCADE_FOUND)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-  # The round-trip tests read the written files back with OpenCASCADE itself, so the test
-  # executable needs OpenCASCADE directly. test/CMakeLists.txt links qmp::bspline only and is not
-  # this module's file: link the test executable here, once the test directory has been processed.
-  if(QMP_BUILD_TESTS AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.19)
-    function(_qmp_bspline_link_tests)
-      if(TARGET qmp_tests)
-        target_link_libraries(qmp_tests PRIVATE qmp::bspline_occt ${QMP_OCCT_LIBRARIES})
-        target_include_directories(qmp_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-      endif()
-    endfunction()
-    cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _qmp_bspline_link_tests)
-  endif()
+  # The round-trip tests read the written files back with OpenCASCADE itself: test/CMakeLists.txt
+  # links these when qmp::bspline_occt exists.
+  set(QMP_OCCT_INCLUDE_DIR ${OpenCASCADE_INCLUDE_DIR})
 else()
   message(STATUS "qmp: OpenCASCADE not found, the STEP/IGES export is not built")
 endif()

@@ -13,4 +13,6 @@ if(TARGET qmp::bspline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fit_command.cpp)
     target_link_libraries(qmp_cli PRIVATE qmp::bspline_occt)
   endif()
 endif()
+# the installed tool finds the installed libqmp_bspline_occt beside it
+set_target_properties(qmp_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS qmp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

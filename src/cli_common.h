@@ -23,6 +23,7 @@ using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 constexpr int exit_input_error = 1;      // unreadable or invalid input
 constexpr int exit_usage_error = 2;      // bad command line
 constexpr int exit_algorithm_error = 3;  // no valid partition could be made (never seen)
+constexpr int exit_output_error = 4;     // an output cannot be written
 
 struct Usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -48,7 +48,8 @@ const char* const usage_tail =
                          (schema in doc/report.md)
     --quiet              no summary on standard output
   Exit status: 0 on success, 1 for an unreadable or invalid input (the message names the file and
-  the offending element), 2 for a bad command line, 3 if no valid partition could be made.
+  the offending element), 2 for a bad command line, 3 if no valid partition could be made, 4 if
+  an output cannot be written (no output is left half-written in any case).
 
 qmp example NAME
   Writes a built-in example mesh as OFF. NAME is one of:
@@ -267,7 +268,7 @@ int main(int argc, char** argv) {
       return exit_usage_error;
     }
     for (const std::string& a : args)
-      if (a == "--help" || a == "-h" || a == "help") {
+      if (a == "--help" || a == "-h" || (a == "help" && &a == &args.front())) {
         print_usage(std::cout);
         return 0;
       }
@@ -292,8 +293,8 @@ int main(int argc, char** argv) {
   } catch (const qmp::Partition_failure& e) {
     std::cerr << "qmp: error: " << e.what() << "\n";
     return exit_algorithm_error;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // an output that cannot be written, and the like
     std::cerr << "qmp: error: " << e.what() << "\n";
-    return exit_input_error;
+    return exit_output_error;
   }
 }

@@ -9,6 +9,10 @@ target_link_libraries(qmp_tests PRIVATE qmp::qmp GTest::gtest GTest::gtest_main)
 if(TARGET qmp::bspline)
   target_link_libraries(qmp_tests PRIVATE qmp::bspline)
 endif()
+if(TARGET qmp::bspline_occt)  # the STEP/IGES round trips read the files back with OpenCASCADE
+  target_link_libraries(qmp_tests PRIVATE qmp::bspline_occt ${QMP_OCCT_LIBRARIES})
+  target_include_directories(qmp_tests SYSTEM PRIVATE ${QMP_OCCT_INCLUDE_DIR})
+endif()
 target_compile_definitions(qmp_tests PRIVATE
   QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QMP_CLI="$<TARGET_FILE:qmp_cli>")

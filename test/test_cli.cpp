@@ -171,6 +171,13 @@ TEST(Cli, InvalidInputFailsAndWritesNothing) {
     EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << "left behind: " << entry.path();
 
   EXPECT_EQ(run_qmp("partition " + (d / "missing.obj").string()).status, 1);
+  // an output that cannot be written: status 4, and the other output is not left behind either
+  const auto good = d / "good.off";
+  ASSERT_EQ(run_qmp("example cylinder -o " + good.string()).status, 0);
+  const Cli_run unwritable =
+      run_qmp("partition " + good.string() + " --report " + json.string() + " -o " + (d / "no" / "such" / "dir.ply").string());
+  EXPECT_EQ(unwritable.status, 4) << unwritable.err;
+  EXPECT_FALSE(std::filesystem::exists(json));
   EXPECT_EQ(run_qmp("partition").status, 2);
   EXPECT_EQ(run_qmp("partition x.off --method nonsense").status, 2);
   EXPECT_EQ(run_qmp("frobnicate").status, 2);

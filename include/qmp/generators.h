@@ -67,9 +67,9 @@ void make_polycube(PolygonMesh& mesh, const std::vector<std::array<int, 3>>& vox
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mesh);
 }
 
-/// The built-in example: an L-shaped bracket with a square hole through its base plate, split
-/// into `k` x `k` quads per unit square. Genus 1, 3936 quads for k = 4; 42 extraordinary vertices
-/// of valence 3, 5 and 6 at the corners, and 36 sharp feature curves along its edges.
+/// The built-in example: an L-shaped bracket with a square hole through its base plate and a rib,
+/// split into `k` x `k` quads per unit square. Genus 1, 1312 quads for k = 4, 28 extraordinary
+/// vertices of valence 3 and 5 at its corners, sharp edges (dihedral angle pi/2) along every edge.
 template <typename PolygonMesh>
 void make_bracket(PolygonMesh& mesh, int k = 4) {
   std::vector<std::array<int, 3>> voxels;
