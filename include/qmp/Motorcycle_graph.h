@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace qmp {
@@ -222,7 +223,6 @@ class Motorcycle_graph {
   /// Flat path removal (remove_flat_paths.h) on the current paths, with the speeds of the last
   /// `trace()` for the paths it resumes.
   Removal_statistics remove_flat_paths(const Removal_options& options = Removal_options()) {
-    const Seed_order seed_order{this};
     auto kink = [this, &options](int v, int h) {
       // the outgoing halfedges before and after h around v
       int before = h;
@@ -232,16 +232,11 @@ class Motorcycle_graph {
       const auto d2 = traits_.construct_vector_3_object()(points_[v], points_[topology_.target[after]]);
       return dihedral_angle_exceeds(d1, d2, options.smooth_angle, traits_);
     };
-    Removal_statistics stats;
-    if (travel_time_.empty()) {
-      internal::Flat_path_remover<Constant_speed, Seed_order> remover(topology_, state_, dihedral_angles(), Constant_speed(),
-                                                                      seed_order, options.cost);
-      stats = remover.run(options, kink);
-    } else {
-      internal::Flat_path_remover<internal::Time_table_speed, Seed_order> remover(
-          topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order, options.cost);
-      stats = remover.run(options, kink);
-    }
+    const Removal_statistics stats = with_speed_policy([&](const auto& speed) {
+      internal::Flat_path_remover<std::decay_t<decltype(speed)>, Seed_order> remover(
+          topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
+      return remover.run(options, kink);
+    });
     drop_empty_paths();
     return stats;
   }
@@ -258,33 +253,22 @@ class Motorcycle_graph {
   /// false, changing nothing, if it is no PF operation (the path ends at an extraordinary vertex) or
   /// its result would not be a structured partition. Path indices are kept.
   bool flip(std::size_t path, std::size_t position) {
-    const Seed_order seed_order{this};
-    if (travel_time_.empty()) {
-      internal::Path_flipper<Constant_speed, Seed_order> flipper(topology_, state_, dihedral_angles(), Constant_speed(),
-                                                                 seed_order, Path_cost_parameters());
+    return with_speed_policy([&](const auto& speed) {
+      internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
+          topology_, state_, dihedral_angles(), speed, Seed_order{this}, Path_cost_parameters());
       return flipper.flip(static_cast<int>(path), static_cast<int>(position));
-    }
-    internal::Path_flipper<internal::Time_table_speed, Seed_order> flipper(
-        topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order,
-        Path_cost_parameters());
-    return flipper.flip(static_cast<int>(path), static_cast<int>(position));
+    });
   }
 
   /// Path flipping (PF) on the current paths, with the speeds of the last `trace()`; see
   /// path_flipping.h. Paths of kind `cut` are never truncated. Returns the iterations, the
   /// candidates evaluated and G_W before and after.
   Flip_statistics flip_paths(const Flip_options& options = Flip_options()) {
-    const Seed_order seed_order{this};
-    Flip_statistics stats;
-    if (travel_time_.empty()) {
-      internal::Path_flipper<Constant_speed, Seed_order> flipper(topology_, state_, dihedral_angles(), Constant_speed(),
-                                                                 seed_order, options.cost);
-      stats = flipper.run(options);
-    } else {
-      internal::Path_flipper<internal::Time_table_speed, Seed_order> flipper(
-          topology_, state_, dihedral_angles(), internal::Time_table_speed{&travel_time_}, seed_order, options.cost);
-      stats = flipper.run(options);
-    }
+    const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
+      internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
+          topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
+      return flipper.run(options);
+    });
     drop_empty_paths();
     return stats;
   }
@@ -470,6 +454,14 @@ class Motorcycle_graph {
     pending_.clear();
     engine.run();
     drop_empty_paths();
+  }
+
+  // Calls f with the speed policy of the last trace(), which the re-tracing of path flipping and
+  // flat path removal must use.
+  template <typename F>
+  auto with_speed_policy(F&& f) {
+    if (travel_time_.empty()) return f(Constant_speed());
+    return f(internal::Time_table_speed{&travel_time_});
   }
 
   int halfedge_between(int a, int b) const {

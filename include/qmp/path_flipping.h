@@ -125,10 +125,8 @@ class Path_flipper {
           const double delta = apply(c);
           if (touched_regions_are_grids()) {
             forget_touched_candidates();
-            commit();
-            g += delta;
+            keep(options, stats, g, delta, c);
             applied = true;
-            notify(options, stats, g, c);
             break;
           }
           undo();
@@ -140,10 +138,8 @@ class Path_flipper {
           const double delta = apply(c);
           ++stats.candidates_evaluated;
           if (delta < -improvement && touched_regions_are_grids()) {
-            commit();
-            g += delta;
+            keep(options, stats, g, delta, c);
             applied = true;
-            notify(options, stats, g, c);
             break;
           }
           undo();
@@ -212,7 +208,10 @@ class Path_flipper {
   // A change is: G_W must drop by more than rounding noise.
   static constexpr double improvement = 1e-9;
 
-  void notify(const Flip_options& o, Flip_statistics& stats, double g, const Candidate& c) {
+  // Keeps the applied operation `c`, which changed G_W by `delta`.
+  void keep(const Flip_options& o, Flip_statistics& stats, double& g, double delta, const Candidate& c) {
+    commit();
+    g += delta;
     ++stats.iterations;
     if (o.visitor) o.visitor(Flip_step{stats.iterations, g, c.path, s_.paths[c.path].vertices[c.position]});
   }
