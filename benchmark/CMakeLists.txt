@@ -1,0 +1,23 @@
+# Benchmarks (QMP_BUILD_BENCHMARKS=ON; off by default so that the test build stays light).
+#   qmp_bench        the benchmark executable over mesh suites (README.md in this folder)
+#   qmp_micro_bench  Google Benchmark micro-benchmarks of the tracing engine and path flipping
+# Two translation units only: each CGAL one costs ~30 s and ~1 GB to compile.
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_executable(qmp_bench qmp_bench.cpp)
+target_link_libraries(qmp_bench PRIVATE qmp::qmp nlohmann_json::nlohmann_json)
+target_compile_definitions(qmp_bench PRIVATE QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Fitting deviation per method, when the B-spline fitting module is built.
+if(TARGET qmp::bspline)
+  target_link_libraries(qmp_bench PRIVATE qmp::bspline)
+  target_compile_definitions(qmp_bench PRIVATE QMP_WITH_BSPLINE)
+endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(qmp_micro_bench micro_bench.cpp)
+  target_link_libraries(qmp_micro_bench PRIVATE qmp::qmp benchmark::benchmark)
+  target_compile_definitions(qmp_micro_bench PRIVATE QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "qmp: Google Benchmark not found (Debian: libbenchmark-dev), qmp_micro_bench is not built")
+endif()
