@@ -41,13 +41,6 @@ TEST_P(SharedMesh, SpeedControlAndPathFlippingAreStructuredPartitions) {
   Mesh m;
   qmp::IO::read_quad_mesh(GetParam().string(), m);
   qmp::Motorcycle_graph<Mesh> mg(m);
-  const double mcg_cost = [&] {
-    mg.add_extraordinary_seeds();
-    mg.trace();
-    mg.cut_non_disk_regions();
-    return mg.cost();
-  }();
-  mg.clear_paths();
   mg.add_extraordinary_seeds();
   mg.trace(qmp::Dihedral_speed());
   mg.cut_non_disk_regions();
@@ -57,7 +50,6 @@ TEST_P(SharedMesh, SpeedControlAndPathFlippingAreStructuredPartitions) {
   EXPECT_TRUE(is_valid(mg, m)) << "after path flipping";
   EXPECT_LE(f.cost_after, sc_cost + 1e-9);
   EXPECT_NEAR(f.cost_after, mg.cost(), 1e-6);
-  (void)mcg_cost;
 }
 
 TEST_P(SharedMesh, FeatureCurvesAndFlatPathRemovalAreStructuredPartitions) {
