@@ -81,6 +81,12 @@ struct Stage_result {
   double ms = 0;
 };
 
+/// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
+double parse_number(const std::string& option, const std::string& text);
+
+/// The integer `text` given to `option`, in [lo, hi]. \throws Usage_error otherwise.
+long parse_integer(const std::string& option, const std::string& text, long lo, long hi);
+
 /// Reads the partition option at `args[i]` (advancing `i` past its value); false if `args[i]` is
 /// not one. \throws Usage_error for a bad value.
 bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options);

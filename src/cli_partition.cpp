@@ -63,8 +63,6 @@ const char* const partition_options_help =
     "    --smooth-angle P     removal is undone where it would leave a kink above P degrees (default 25)\n"
     "    --no-smoothness      no smoothness criterion\n";
 
-namespace {
-
 double parse_number(const std::string& option, const std::string& text) {
   std::size_t used = 0;
   double value = 0;
@@ -77,7 +75,19 @@ double parse_number(const std::string& option, const std::string& text) {
   return value;
 }
 
-}  // namespace
+long parse_integer(const std::string& option, const std::string& text, long lo, long hi) {
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < lo || value > hi)
+    throw Usage_error("option " + option + " needs an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                      ", not '" + text + "'");
+  return value;
+}
 
 bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options) {
   const std::string& a = args[i];
@@ -96,9 +106,7 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   } else if (a == "--rho") {
     options.rho = options.curves.rho = parse_number(a, value());
   } else if (a == "--tau") {
-    const double t = parse_number(a, value());
-    if (t < 1 || t != std::floor(t)) throw Usage_error("option --tau needs a positive integer");
-    options.curves.tau = static_cast<std::size_t>(t);
+    options.curves.tau = static_cast<std::size_t>(parse_integer(a, value(), 1, 1000000));
   } else if (a == "--no-tagging") {
     options.curves.tagging = false;
   } else if (a == "--remove-flat") {
@@ -118,9 +126,7 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
     else
       throw Usage_error("unknown search '" + s + "' (available: greedy, random)");
   } else if (a == "--seed") {
-    const double n = parse_number(a, value());
-    if (n < 0 || n != std::floor(n) || n > 4294967295.0) throw Usage_error("option --seed needs a non-negative integer");
-    options.seed = static_cast<unsigned>(n);
+    options.seed = static_cast<unsigned>(parse_integer(a, value(), 0, 2147483647));
   } else {
     return false;
   }

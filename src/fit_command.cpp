@@ -85,17 +85,7 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
     } else if (a == "--iges") {
       o.iges = value();
     } else if (a == "--samples-per-quad") {
-      const std::string& v = value();
-      std::size_t end = 0;
-      long k = 0;
-      try {
-        k = std::stol(v, &end);
-      } catch (const std::exception&) {
-        end = 0;
-      }
-      if (end != v.size() || k < 1 || k > 1000)
-        throw Usage_error("--samples-per-quad needs an integer from 1 to 1000, not '" + v + "'");
-      o.samples_per_quad = static_cast<int>(k);
+      o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (!a.empty() && a[0] == '-') {

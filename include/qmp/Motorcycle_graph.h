@@ -155,8 +155,9 @@ class Motorcycle_graph {
   }
   void trace(const Dihedral_speed& speed) {
     const std::vector<double>& theta = dihedral_angles();
+    const std::vector<double>& length = edge_lengths();
     travel_time_.resize(theta.size());
-    for (std::size_t e = 0; e < theta.size(); ++e) travel_time_[e] = edge_length(static_cast<int>(e)) / std::max(theta[e], speed.min_speed);
+    for (std::size_t e = 0; e < theta.size(); ++e) travel_time_[e] = length[e] / std::max(theta[e], speed.min_speed);
     run_engine(internal::Time_table_speed{&travel_time_});
   }
   template <typename EdgeSpeedMap>
@@ -165,7 +166,7 @@ class Motorcycle_graph {
     for (int e = 0; e < topology_.number_of_edges(); ++e) {
       const double f = static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_)));
       if (!(f > 0)) throw std::invalid_argument("qmp: the speed of every edge must be positive");
-      travel_time_[e] = edge_length(e) / f;
+      travel_time_[e] = edge_lengths()[e] / f;
     }
     run_engine(internal::Time_table_speed{&travel_time_});
   }
@@ -470,9 +471,15 @@ class Motorcycle_graph {
     return h;
   }
 
-  double edge_length(int e) const {
-    return std::sqrt(CGAL::to_double(traits_.compute_squared_distance_3_object()(
-        points_[topology_.target[2 * e]], points_[topology_.target[2 * e + 1]])));
+  // Euclidean edge lengths, by edge index, computed once: every speed-controlled trace needs them.
+  const std::vector<double>& edge_lengths() const {
+    if (length_.empty() && topology_.number_of_edges() > 0) {
+      length_.resize(topology_.number_of_edges());
+      for (int e = 0; e < topology_.number_of_edges(); ++e)
+        length_[e] = std::sqrt(CGAL::to_double(traits_.compute_squared_distance_3_object()(
+            points_[topology_.target[2 * e]], points_[topology_.target[2 * e + 1]])));
+    }
+    return length_;
   }
 
   typename GeomTraits::Vector_3 face_normal(int f) const {
@@ -521,7 +528,8 @@ class Motorcycle_graph {
   std::vector<Pending> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
   std::vector<double> travel_time_;    // per edge, of the last trace; empty for Constant_speed
-  mutable std::vector<double> theta_;  // dihedral angles, on first use
+  mutable std::vector<double> theta_;   // dihedral angles, on first use
+  mutable std::vector<double> length_;  // edge lengths, on first use
   std::vector<internal::Feature_curve_record> feature_curves_;
 };
 
