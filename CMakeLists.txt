@@ -9,11 +9,18 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# Every executable (the tool, the tests, the benchmarks) in build/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(QMP_BUILD_CLI "Build the qmp command-line tool" ON)
 option(QMP_BUILD_TESTS "Build the test suite" ON)
 option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" OFF)
 option(QMP_BUILD_BSPLINE "Build the B-spline fitting module (needs Eigen)" ON)
+
+# Warnings of qmp's own targets (not of users' code: the library is header-only).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra)
+endif()
 
 find_program(QMP_CCACHE ccache)
 if(QMP_CCACHE)
@@ -53,7 +60,7 @@ endif()
 
 # --- command-line tool ---------------------------------------------------------
 if(QMP_BUILD_CLI)
-  add_subdirectory(src)
+  add_subdirectory(src/tool)
 endif()
 
 # --- tests ---------------------------------------------------------------------

@@ -40,7 +40,7 @@ if(OpenCASCADE_FOUND)
   # Shared, with OpenCASCADE private: its public header includes no OpenCASCADE header, so users
   # and the exported package (qmpConfig.cmake) need neither OpenCASCADE's headers nor its CMake
   # configuration, only its shared libraries at run time.
-  add_library(qmp_bspline_occt SHARED ${PROJECT_SOURCE_DIR}/src/bspline_occt.cpp)
+  add_library(qmp_bspline_occt SHARED ${PROJECT_SOURCE_DIR}/src/bspline_occt/step_export.cpp)
   add_library(qmp::bspline_occt ALIAS qmp_bspline_occt)
   set_target_properties(qmp_bspline_occt PROPERTIES EXPORT_NAME bspline_occt OUTPUT_NAME qmp_bspline_occt
                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
