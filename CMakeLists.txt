@@ -14,7 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(QMP_BUILD_CLI "Build the qmp command-line tool" ON)
 option(QMP_BUILD_TESTS "Build the test suite" ON)
-option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" OFF)
+option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(QMP_BUILD_BSPLINE "Build the B-spline fitting module (needs Eigen)" ON)
 
 # Warnings of qmp's own targets (not of users' code: the library is header-only).

@@ -154,10 +154,8 @@ void pf_first_iteration(benchmark::State& state, std::string mesh) {
     mg.add_extraordinary_seeds();
     mg.trace(qmp::Dihedral_speed());
     mg.cut_non_disk_regions();
-    qmp::Flip_options o;
-    o.max_iterations = 1;
     state.ResumeTiming();
-    candidates += mg.flip_paths(o).candidates_evaluated;
+    candidates += mg.flip_paths(qmp::parameters::number_of_iterations(std::size_t(1))).candidates_evaluated;
   }
   state.counters["candidates"] = benchmark::Counter(static_cast<double>(candidates) / state.iterations());
   state.counters["candidates_per_s"] = benchmark::Counter(static_cast<double>(candidates), benchmark::Counter::kIsRate);
@@ -174,7 +172,7 @@ void pf_full(benchmark::State& state, std::string mesh) {
     mg.trace(qmp::Dihedral_speed());
     mg.cut_non_disk_regions();
     state.ResumeTiming();
-    const qmp::Flip_statistics s = mg.flip_paths(qmp::Flip_options());
+    const qmp::Flip_statistics s = mg.flip_paths();
     candidates += s.candidates_evaluated;
     iterations += s.iterations;
   }

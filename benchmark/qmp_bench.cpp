@@ -126,7 +126,9 @@ struct Options {
   std::vector<int> refine{0};
   bool fit = true;
   int fit_samples = 8;
-  qmp::Path_cost_parameters cost;
+  struct {
+    double alpha = 0.4, epsilon = 1.0;
+  } cost;
   double rho = 0.4;
   bool fork = true;
   bool progress = true;
@@ -170,9 +172,8 @@ Stage sc_trace_stage() {
 Stage flip_stage() {
   return {"flip",
           [](Run_context& c) {
-            qmp::Flip_options flip;
-            flip.cost = c.options.cost;
-            const qmp::Flip_statistics s = c.mg.flip_paths(flip);
+            const qmp::Flip_statistics s =
+                c.mg.flip_paths(qmp::parameters::alpha(c.options.cost.alpha).epsilon(c.options.cost.epsilon));
             c.extra["flip_iterations"] = s.iterations;
             c.extra["flip_candidates_evaluated"] = s.candidates_evaluated;
           },
@@ -188,22 +189,19 @@ const std::vector<Method>& method_table() {
       // the smoothness criterion (measured on a copy: "removal") and with it (the result:
       // "removal_smooth"); the method's time counts both, t_R only the second.
       {"fc", "feature curves + SC + PF + flat path removal",
-       {{"features", [](Run_context& c) { c.mg.add_feature_curves(qmp::Feature_curve_options{c.options.rho, 15, true}); }},
+       {{"features", [](Run_context& c) { c.mg.add_feature_curves(qmp::parameters::rho(c.options.rho)); }},
         seeds_stage(), sc_trace_stage(), cut_stage(), flip_stage(),
         {"removal",
          [](Run_context& c) {
            c.snapshot.emplace(c.mg);
-           qmp::Removal_options r;
-           r.cost = c.options.cost;
-           r.smoothness = false;
-           c.snapshot->remove_flat_paths(r);
+           c.snapshot->remove_flat_paths(
+               qmp::parameters::alpha(c.options.cost.alpha).epsilon(c.options.cost.epsilon).smoothness(false));
          },
          true},
         {"removal_smooth",
          [](Run_context& c) {
-           qmp::Removal_options r;
-           r.cost = c.options.cost;
-           const qmp::Removal_statistics s = c.mg.remove_flat_paths(r);
+           const qmp::Removal_statistics s =
+               c.mg.remove_flat_paths(qmp::parameters::alpha(c.options.cost.alpha).epsilon(c.options.cost.epsilon));
            c.extra["removed_paths"] = s.removed;
          },
          true}}},
@@ -577,14 +575,14 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
 
           const qmp::Partition_statistics st = mg.statistics();
           if (r == 0) {
-            const qmp::Feature_coverage cov = mg.feature_coverage(o.rho);
+            const qmp::Feature_coverage cov = mg.feature_coverage(qmp::parameters::rho(o.rho));
             res["patches"] = st.patches;
             res["t_junctions"] = st.t_junctions;
             res["plus_junctions"] = st.plus_junctions;
             res["paths"] = st.paths;
             res["cut_paths"] = st.cut_paths;
             res["traced_edges"] = st.traced_edges;
-            res["cost"] = mg.cost(o.cost);
+            res["cost"] = mg.cost(qmp::parameters::alpha(o.cost.alpha).epsilon(o.cost.epsilon));
             res["feature_coverage"] = cov.covered;
             res["feature_edges"] = cov.feature_edges;
             res["covered_feature_edges"] = cov.covered_edges;

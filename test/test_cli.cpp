@@ -1,6 +1,9 @@
 // The command-line tool: outputs, report schema, errors and exit codes, no partial output.
 #include "test_support.h"
 
+#include <qmp/IO/read_quad_mesh.h>
+#include <qmp/partition_quad_mesh.h>
+
 #include <CGAL/Surface_mesh/IO/PLY.h>
 
 #include <nlohmann/json.hpp>
@@ -45,7 +48,8 @@ TEST(Cli, PartitionsTheBuiltInExample) {
   const auto d = scratch_dir();
   const auto off = d / "bracket.off", ply = d / "bracket.ply", json = d / "bracket.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
-  const Cli_run r = run_qmp("partition " + off.string() + " -o " + ply.string() + " --report " + json.string());
+  const Cli_run r =
+      run_qmp("partition " + off.string() + " --method mcg -o " + ply.string() + " --report " + json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("patches"), std::string::npos);
 
@@ -70,7 +74,7 @@ TEST(Cli, PartitionsTheBuiltInExample) {
   }
   EXPECT_NEAR(total, report["cost"].get<double>(), 1e-9);
   EXPECT_EQ(edges, report["traced_edges"].get<std::size_t>());
-  for (const char* step : {"read", "validate", "dihedral", "trace_mcg", "cut_mcg", "check", "cost"})
+  for (const char* step : {"read", "validate", "seeds", "trace", "cut", "check", "cost"})
     EXPECT_TRUE(report["timings_ms"].contains(step)) << step;
   ASSERT_EQ(report["stages"].size(), 1u);
   EXPECT_EQ(report["stages"][0]["name"], "mcg");
@@ -106,7 +110,8 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   const auto d = scratch_dir();
   const auto off = d / "bracket.off", json = d / "pf.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
-  const Cli_run r = run_qmp("partition " + off.string() + " --method pf --alpha 0.3 --epsilon 0.9 --report " + json.string());
+  const Cli_run r =
+      run_qmp("partition " + off.string() + " --method pf --stages --alpha 0.3 --epsilon 0.9 --report " + json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(json));
   EXPECT_EQ(report["method"], "pf");
@@ -133,8 +138,8 @@ TEST(Cli, FeatureCurvesAndFlatPathRemoval) {
   const auto d = scratch_dir();
   const auto off = d / "bracket.off", json = d / "fc.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
-  const Cli_run r = run_qmp("partition " + off.string() + " --method fc --tau 4 --remove-flat --smooth-angle 30 --report " +
-                            json.string());
+  const Cli_run r = run_qmp("partition " + off.string() +
+                            " --method fc --stages --tau 4 --remove-flat --smooth-angle 30 --report " + json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(json));
   std::vector<std::string> names;
@@ -155,6 +160,67 @@ TEST(Cli, FeatureCurvesAndFlatPathRemoval) {
   EXPECT_NEAR(report["parameters"]["smooth_angle_degrees"].get<double>(), 30, 1e-9);
   EXPECT_TRUE(report["flat_path_removal"].contains("removed"));
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method fc --tau 0").status, 2);
+}
+
+TEST(Cli, DefaultIsTheFeatureAwareMethodWithoutIntermediateStages) {
+  const auto d = scratch_dir();
+  const auto off = d / "bracket.off", json = d / "default.json";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
+  const Cli_run r = run_qmp("partition " + off.string() + " --report " + json.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(report["method"], "fc");
+  EXPECT_TRUE(report["parameters"]["remove_flat"].get<bool>());
+  EXPECT_TRUE(report.contains("flat_path_removal"));
+  std::vector<std::string> names;
+  for (const auto& st : report["stages"]) {
+    names.push_back(st["name"]);
+    EXPECT_FALSE(st.contains("paths")) << "paths per stage only with --stages";
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"fc", "removal"})) << "mcg, sc, pf only with --stages";
+  for (const char* step : {"trace_mcg", "stage_mcg", "removal_variant"}) EXPECT_FALSE(report["timings_ms"].contains(step)) << step;
+  EXPECT_FALSE(report["paper_table"].contains("N_t2")) << "the removal without smoothness runs only with --stages";
+  EXPECT_EQ(report["paper_table"]["N_s3"], report["patches"]);
+
+  // --stages: every stage with its paths and patches; the last is the result
+  const auto staged = d / "staged.json";
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --stages --quiet --report " + staged.string()).status, 0);
+  const nlohmann::json all = nlohmann::json::parse(slurp(staged));
+  ASSERT_EQ(all["stages"].size(), 5u);
+  for (const auto& st : all["stages"]) {
+    ASSERT_TRUE(st.contains("paths")) << st["name"];
+    ASSERT_EQ(st["face_patch"].size(), 1312u) << st["name"];
+    std::set<int> ids(st["face_patch"].begin(), st["face_patch"].end());
+    EXPECT_EQ(ids.size(), st["patches"].get<std::size_t>()) << st["name"];
+  }
+  EXPECT_EQ(all["stages"][4]["face_patch"], all["face_patch"]);
+  EXPECT_EQ(all["face_patch"], report["face_patch"]) << "--stages does not change the result";
+  EXPECT_TRUE(all["paper_table"].contains("N_t2"));
+}
+
+// The tool runs the library's one pipeline: its partition is the library's, face for face.
+TEST(Cli, ToolAndLibraryGiveTheSamePartition) {
+  const auto d = scratch_dir();
+  std::vector<std::filesystem::path> inputs{d / "bracket.off"};
+  ASSERT_EQ(run_qmp("example bracket -o " + inputs[0].string()).status, 0);
+  if (!shared_meshes().empty()) inputs.push_back(shared_meshes() / "paper" / "fandisk.off");
+  for (const auto& input : inputs) {
+    Mesh m;
+    qmp::IO::read_quad_mesh(input.string(), m);
+    for (const char* method : {"mcg", "sc", "pf", "fc"}) {
+      const auto json = d / "same.json";
+      ASSERT_EQ(run_qmp("partition " + input.string() + " --quiet --method " + method + " --report " + json.string()).status, 0);
+      const nlohmann::json report = nlohmann::json::parse(slurp(json));
+      const qmp::Method m_enum = std::string(method) == "mcg" ? qmp::Method::mcg
+                                 : std::string(method) == "sc" ? qmp::Method::sc
+                                 : std::string(method) == "pf" ? qmp::Method::pf
+                                                               : qmp::Method::fc;
+      std::vector<int> patch(num_faces(m));
+      qmp::partition_quad_mesh(m, boost::make_iterator_property_map(patch.begin(), get(CGAL::face_index, m)),
+                               qmp::parameters::method(m_enum).remove_flat_paths(true));
+      EXPECT_EQ(report["face_patch"].get<std::vector<int>>(), patch) << input << " " << method;
+    }
+  }
 }
 
 TEST(Cli, InvalidInputFailsAndWritesNothing) {

@@ -10,8 +10,8 @@ using namespace qmp_test;
 namespace {
 
 // Runs FC = feature curves + SC + cuts + PF on `m`.
-template <typename MG>
-std::vector<typename MG::Feature_curve> run_fc(MG& mg, const qmp::Feature_curve_options& o) {
+template <typename MG, typename NamedParameters = qmp::parameters::Default_named_parameters>
+std::vector<typename MG::Feature_curve> run_fc(MG& mg, const NamedParameters& o = qmp::parameters::default_values()) {
   mg.add_extraordinary_seeds();
   auto curves = mg.add_feature_curves(o);
   mg.trace(qmp::Dihedral_speed());
@@ -70,9 +70,7 @@ TEST(FeatureCurves, CubeEdgesAreTwelveTypeOneCurves) {
   Mesh m;
   qmp::make_polycube(m, {{0, 0, 0}}, k);
   qmp::Motorcycle_graph<Mesh> mg(m);
-  qmp::Feature_curve_options o;
-  o.tau = 4;
-  const auto curves = run_fc(mg, o);
+  const auto curves = run_fc(mg, qmp::parameters::tau(4));
   ASSERT_EQ(curves.size(), 12u);
   for (const auto& c : curves) {
     EXPECT_EQ(c.type, qmp::Feature_curve_type::type1);
@@ -83,19 +81,16 @@ TEST(FeatureCurves, CubeEdgesAreTwelveTypeOneCurves) {
   EXPECT_TRUE(is_valid(mg, m));
   EXPECT_TRUE(curves_on_boundaries(mg));
   EXPECT_EQ(mg.statistics().patches, 6u);
-  EXPECT_DOUBLE_EQ(mg.feature_coverage(0.4).covered, 1.0);
+  EXPECT_DOUBLE_EQ(mg.feature_coverage(qmp::parameters::rho(0.4)).covered, 1.0);
   // shorter than tau: discarded
   qmp::Motorcycle_graph<Mesh> none(m);
-  o.tau = k + 1;
-  EXPECT_TRUE(run_fc(none, o).empty());
+  EXPECT_TRUE(run_fc(none, qmp::parameters::tau(static_cast<std::size_t>(k + 1))).empty());
 }
 
 TEST(FeatureCurves, SquareTorusHasFourClosedCurves) {
   const Mesh m = square_torus(24, 3);
   qmp::Motorcycle_graph<Mesh> mg(m);
-  qmp::Feature_curve_options o;
-  o.tau = 10;
-  const auto curves = run_fc(mg, o);
+  const auto curves = run_fc(mg, qmp::parameters::tau(10));
   ASSERT_EQ(curves.size(), 4u);
   for (const auto& c : curves) {
     EXPECT_EQ(c.type, qmp::Feature_curve_type::closed);
@@ -104,14 +99,14 @@ TEST(FeatureCurves, SquareTorusHasFourClosedCurves) {
   }
   EXPECT_TRUE(is_valid(mg, m)) << "the four annuli between the loops are cut";
   EXPECT_TRUE(curves_on_boundaries(mg));
-  EXPECT_DOUBLE_EQ(mg.feature_coverage(0.4).covered, 1.0);
+  EXPECT_DOUBLE_EQ(mg.feature_coverage(qmp::parameters::rho(0.4)).covered, 1.0);
   // without feature curves, no path follows the loops
   qmp::Motorcycle_graph<Mesh> mcg(m);
   mcg.add_extraordinary_seeds();
   mcg.trace();
   mcg.cut_non_disk_regions();
   EXPECT_TRUE(is_valid(mcg, m));
-  EXPECT_LT(mcg.feature_coverage(0.4).covered, 1.0);
+  EXPECT_LT(mcg.feature_coverage(qmp::parameters::rho(0.4)).covered, 1.0);
 }
 
 TEST(FeatureCurves, CreaseFromAnExtraordinaryVertexToTheBorderIsTypeTwo) {
@@ -125,9 +120,7 @@ TEST(FeatureCurves, CreaseFromAnExtraordinaryVertexToTheBorderIsTypeTwo) {
     if (p.y() > 1) m.point(v) = Point(p.x(), 1 + (p.y() - 1) * std::cos(1.0), (p.y() - 1) * std::sin(1.0));
   }
   qmp::Motorcycle_graph<Mesh> mg(m);
-  qmp::Feature_curve_options o;
-  o.tau = 4;
-  const auto curves = run_fc(mg, o);
+  const auto curves = run_fc(mg, qmp::parameters::tau(4));
   ASSERT_EQ(curves.size(), 1u);
   EXPECT_EQ(curves[0].type, qmp::Feature_curve_type::type2);
   EXPECT_EQ(m.point(curves[0].vertices.front()), Point(2, 1, 0)) << "the extraordinary end first";
@@ -152,9 +145,7 @@ TEST(FeatureCurves, FadingCreaseIsTypeThreeAndContinuesBothWays) {
     m.point(v) = Point(p.x(), p.y(), 0.8 * g * std::abs(p.y() - 6));
   }
   qmp::Motorcycle_graph<Mesh> mg(m);
-  qmp::Feature_curve_options o;
-  o.tau = 8;
-  const auto curves = run_fc(mg, o);
+  const auto curves = run_fc(mg, qmp::parameters::tau(8));
   ASSERT_EQ(curves.size(), 1u);
   const auto& c = curves[0];
   EXPECT_EQ(c.type, qmp::Feature_curve_type::type3);
@@ -190,17 +181,17 @@ TEST(FlatPathRemoval, SmoothnessCriterionKeepsBoundariesWhereAKinkWouldAppear) {
   bool down_x1_kept[2] = {false, false};
   for (bool smooth : {false, true}) {
     qmp::Motorcycle_graph<Mesh> mg(m);
-    run_fc(mg, qmp::Feature_curve_options());
+    run_fc(mg);
     const std::size_t before = mg.statistics().patches;
-    qmp::Removal_options r;
-    r.smoothness = smooth;
-    const qmp::Removal_statistics s = mg.remove_flat_paths(r);
+    const qmp::Removal_statistics s = mg.remove_flat_paths(qmp::parameters::smoothness(smooth));
     EXPECT_TRUE(is_valid(mg, m)) << "no concave corner, no dangling path";
     EXPECT_LT(s.cost_after, s.cost_before);
     EXPECT_NEAR(s.cost_after, mg.cost(), 1e-9);
     EXPECT_GT(s.removed, 0u);
     EXPECT_LT(mg.statistics().patches, before);
-    if (smooth) EXPECT_GT(s.rejected_kink, 0u);
+    if (smooth) {
+      EXPECT_GT(s.rejected_kink, 0u);
+    }
     result[smooth] = traced_edges(mg);
     for (const auto& p : mg.tracing_state().paths)
       if (mg.point(p.seed()) == Point(1, 2, 0) && mg.point(p.last()) == Point(1, 0, 0)) down_x1_kept[smooth] = true;
@@ -223,17 +214,13 @@ TEST(FlatPathRemoval, NeverLeavesAnInvalidPartition) {
   for (const Mesh& m : meshes)
     for (bool smooth : {false, true}) {
       qmp::Motorcycle_graph<Mesh> mg(m);
-      qmp::Feature_curve_options o;
-      o.tau = 8;
-      run_fc(mg, o);
+      run_fc(mg, qmp::parameters::tau(8));
       const std::size_t fixed_before = [&] {
         std::size_t n = 0;
         for (const auto& p : mg.tracing_state().paths) n += p.fixed_edges;
         return n;
       }();
-      qmp::Removal_options r;
-      r.smoothness = smooth;
-      mg.remove_flat_paths(r);
+      mg.remove_flat_paths(qmp::parameters::smoothness(smooth));
       EXPECT_TRUE(is_valid(mg, m)) << num_faces(m) << " faces";
       EXPECT_TRUE(curves_on_boundaries(mg)) << "feature-curve edges are never removed";
       std::size_t fixed_after = 0;

@@ -63,9 +63,7 @@ TEST_P(SharedMesh, FeatureCurvesAndFlatPathRemovalAreStructuredPartitions) {
   mg.flip_paths();
   EXPECT_TRUE(is_valid(mg, m)) << "after feature curves";
   qmp::Motorcycle_graph<Mesh> without(mg);
-  qmp::Removal_options r;
-  r.smoothness = false;
-  without.remove_flat_paths(r);
+  without.remove_flat_paths(qmp::parameters::smoothness(false));
   EXPECT_TRUE(is_valid(without, m)) << "after flat path removal without smoothness";
   mg.remove_flat_paths();
   EXPECT_TRUE(is_valid(mg, m)) << "after flat path removal";

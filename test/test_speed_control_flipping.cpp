@@ -66,8 +66,8 @@ TEST(SpeedControl, AFastParticleClaimsTheCrease) {
   EXPECT_EQ(sc.point(crease_sc->last()).x(), 0);
   EXPECT_EQ(crease_sc->number_of_edges(), static_cast<std::size_t>(2 * k));
   // the whole crease is on a path now: full feature coverage, and a lower cost
-  EXPECT_DOUBLE_EQ(sc.feature_coverage(0.4).covered, 1.0);
-  EXPECT_LT(mcg.feature_coverage(0.4).covered, 1.0);
+  EXPECT_DOUBLE_EQ(sc.feature_coverage(qmp::parameters::rho(0.4)).covered, 1.0);
+  EXPECT_LT(mcg.feature_coverage(qmp::parameters::rho(0.4)).covered, 1.0);
   EXPECT_LT(sc.cost(), mcg.cost());
   EXPECT_EQ(sc.tracing_state().paths.size(), mcg.tracing_state().paths.size());
 }
@@ -128,7 +128,7 @@ TEST(PathCost, CostAndCoverageOfTheCube) {
   mg.add_extraordinary_seeds();
   mg.trace();
   EXPECT_NEAR(mg.cost(), -12 * k * 1.5707963267948966, 1e-9);
-  const qmp::Feature_coverage c = mg.feature_coverage(0.4);
+  const qmp::Feature_coverage c = mg.feature_coverage(qmp::parameters::rho(0.4));
   EXPECT_EQ(c.feature_edges, static_cast<std::size_t>(12 * k));
   EXPECT_EQ(c.covered_edges, c.feature_edges);
   EXPECT_DOUBLE_EQ(c.covered, 1.0);
@@ -140,10 +140,9 @@ TEST(PathCost, CostAndCoverageOfTheCube) {
   cg.trace();
   cg.cut_non_disk_regions();
   const double theta = 6.283185307179586 / 12;
-  qmp::Path_cost_parameters p;
-  EXPECT_NEAR(cg.cost(p), 8 * (-theta + p.alpha), 1e-9);
-  p.epsilon = 0.5;
-  EXPECT_NEAR(cg.cost(p), -8 * theta, 1e-9);
+  EXPECT_NEAR(cg.cost(), 8 * (-theta + 0.4), 1e-9) << "default alpha 0.4, epsilon 1.0: every edge is flat";
+  EXPECT_NEAR(cg.cost(qmp::parameters::epsilon(0.5)), -8 * theta, 1e-9);
+  EXPECT_NEAR(cg.cost(qmp::parameters::alpha(1.0)), 8 * (-theta + 1.0), 1e-9);
 }
 
 TEST(PathFlipping, TJunctionFlipLetsTheBlockedPathThrough) {
@@ -259,17 +258,14 @@ TEST(PathFlipping, GreedyNeverRaisesTheCostAndKeepsEveryStepValid) {
       const double sc_cost = mg.cost();
       double last = sc_cost;
       std::size_t steps = 0;
-      qmp::Flip_options options;
-      options.search = search;
-      options.random_seed = 7;
-      options.visitor = [&](const qmp::Flip_step& step) {
+      auto on_flip = [&](const qmp::Flip_step& step) {
         ++steps;
         EXPECT_LE(step.cost, last + 1e-9);
         EXPECT_NEAR(step.cost, mg.cost(), 1e-6) << "the reported cost is the cost of the paths";
         EXPECT_TRUE(is_valid(mg, m)) << "after flip " << step.iteration;
         last = step.cost;
       };
-      const qmp::Flip_statistics s = mg.flip_paths(options);
+      const qmp::Flip_statistics s = mg.flip_paths(qmp::parameters::flip_search(search).random_seed(7u), on_flip);
       EXPECT_EQ(s.iterations, steps);
       EXPECT_NEAR(s.cost_before, sc_cost, 1e-9);
       EXPECT_NEAR(s.cost_after, mg.cost(), 1e-6);

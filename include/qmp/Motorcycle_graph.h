@@ -7,23 +7,32 @@
 //                                              // or mg.trace(qmp::Dihedral_speed()) (SC)
 //   mg.cut_non_disk_regions();                 // extra paths where a region is not a grid disk
 //   mg.flip_paths();                           // path flipping (PF), greedy by default
+//   mg.remove_flat_paths();                    // flat path removal
 //   mg.output_partition(face_patch_map);       // face -> patch id
 //
-// `partition_quad_mesh()` runs the same stages in one call.
+// `partition_quad_mesh()` runs the stages of each method in one call. The class holds the state
+// (the mesh's compact connectivity, its points, the paths) and calls the steps, each whole in the
+// header named after it: dihedral_angles.h, speed_control.h, feature_curves.h,
+// cut_non_disk_regions.h, path_flipping.h, remove_flat_paths.h, path_cost.h.
 #ifndef QMP_MOTORCYCLE_GRAPH_H
 #define QMP_MOTORCYCLE_GRAPH_H
 
 #include <qmp/cut_non_disk_regions.h>
 #include <qmp/dihedral_angles.h>
 #include <qmp/feature_curves.h>
-#include <qmp/remove_flat_paths.h>
-#include <qmp/path_cost.h>
-#include <qmp/path_flipping.h>
-#include <qmp/speed_control.h>
+#include <qmp/internal/Flat_path_remover.h>
 #include <qmp/internal/Patch_analysis.h>
+#include <qmp/internal/Path_flipper.h>
 #include <qmp/internal/Quad_topology.h>
+#include <qmp/internal/Region_cutter.h>
+#include <qmp/internal/Tracing_engine.h>
+#include <qmp/internal/Tracing_state.h>
 #include <qmp/motorcycle_tracing.h>
 #include <qmp/parameters.h>
+#include <qmp/path_cost.h>
+#include <qmp/path_flipping.h>
+#include <qmp/remove_flat_paths.h>
+#include <qmp/speed_control.h>
 #include <qmp/validate_quad_mesh.h>
 
 #include <CGAL/boost/graph/helpers.h>
@@ -131,10 +140,11 @@ class Motorcycle_graph {
   /// valence != 4, border vertex of valence >= 4); extraordinary vertices count as traced from the
   /// start. Returns the number of particles placed.
   std::size_t add_extraordinary_seeds() {
+    seeded_ = true;
     std::size_t placed = 0;
     for (int v = 0; v < topology_.number_of_vertices(); ++v) {
       if (!topology_.is_extraordinary(v)) continue;
-      state_.vertex_time[v] = 0.;
+      state_.set_vertex_time(v, 0.);
       int h = topology_.out[v];
       for (int k = 0; k < topology_.valence[v]; ++k, h = topology_.next_around_source(h)) {
         if (topology_.is_border_edge(h >> 1)) continue;
@@ -154,67 +164,41 @@ class Motorcycle_graph {
     run_engine(speed);
   }
   void trace(const Dihedral_speed& speed) {
-    const std::vector<double>& theta = dihedral_angles();
-    const std::vector<double>& length = edge_lengths();
-    travel_time_.resize(theta.size());
-    for (std::size_t e = 0; e < theta.size(); ++e) travel_time_[e] = length[e] / std::max(theta[e], speed.min_speed);
+    travel_time_ = internal::dihedral_travel_times(edge_lengths(), dihedral_angles(), speed);
     run_engine(internal::Time_table_speed{&travel_time_});
   }
   template <typename EdgeSpeedMap>
   void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
-    travel_time_.resize(topology_.number_of_edges());
-    for (int e = 0; e < topology_.number_of_edges(); ++e) {
-      const double f = static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_)));
-      if (!(f > 0)) throw std::invalid_argument("qmp: the speed of every edge must be positive");
-      travel_time_[e] = edge_lengths()[e] / f;
-    }
+    travel_time_ = internal::mapped_travel_times(edge_lengths(), [&](int e) {
+      return static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_)));
+    });
     run_engine(internal::Time_table_speed{&travel_time_});
   }
 
   /// Extracts the feature curves (feature_curves.h) and adds them as paths traced from the start,
   /// with particles placed at their free ends; `trace()` then moves those with the others. Call
   /// after `add_extraordinary_seeds()` (or instead of it) and before `trace()`. Returns the curves.
-  std::vector<Feature_curve> add_feature_curves(const Feature_curve_options& options = Feature_curve_options()) {
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians), default 0.4 \cgalParamNEnd
+  ///   \cgalParamNBegin{tau} curves of fewer edges are discarded, `std::size_t`, default 15 \cgalParamNEnd
+  ///   \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true` \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
+    const internal::Feature_curve_parameters options = internal::Feature_curve_parameters::from(np);
     std::vector<char> sharp(topology_.number_of_edges(), 0);
     for (int e = 0; e < topology_.number_of_edges(); ++e) sharp[e] = is_feature_edge(e, options.rho);
     const std::vector<internal::Feature_curve_record> curves =
         internal::extract_feature_curves(topology_, sharp, dihedral_angles(), options);
+    internal::add_feature_curve_paths(topology_, state_, curves, pending_);
     std::vector<Feature_curve> result;
     for (const internal::Feature_curve_record& c : curves) {
-      const Path_kind kind = c.type == Feature_curve_type::type1   ? Path_kind::feature_type1
-                             : c.type == Feature_curve_type::type2 ? Path_kind::feature_type2
-                             : c.type == Feature_curve_type::type3 ? Path_kind::feature_type3
-                                                                   : Path_kind::feature_closed;
-      // the curve, traced from the start
-      const int p = state_.new_path(c.vertices.front(), kind, 0.);
-      internal::Path_record& r = state_.paths[p];
-      for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-        const int h = halfedge_between(c.vertices[k - 1], c.vertices[k]);
-        if (k == 1) r.first_halfedge = h;
-        r.vertices.push_back(c.vertices[k]);
-        r.times.push_back(0.);
-        state_.edge_path[h >> 1] = p;
-      }
-      r.fixed_edges = r.number_of_edges();
-      r.end = c.type == Feature_curve_type::closed ? Path_end::t_junction
-              : topology_.on_border[r.last()]      ? Path_end::boundary
-              : topology_.is_extraordinary(r.last()) ? Path_end::extraordinary
-                                                     : Path_end::t_junction;
-      for (int v : c.vertices) state_.vertex_time[v] = 0.;
-      // particles from the free ends
-      if (c.free_last) {
-        r.free_end = true;
-        pending_.push_back({p, topology_.straight(halfedge_between(c.vertices[c.vertices.size() - 2], c.vertices.back()))});
-      }
-      if (c.free_first) {
-        const int q = state_.new_path(c.vertices.front(), kind, 0.);
-        pending_.push_back({q, topology_.straight(halfedge_between(c.vertices[1], c.vertices[0]))});
-      }
       Feature_curve fc{{}, c.type};
       for (int v : c.vertices) fc.vertices.push_back(vertices_[v]);
       result.push_back(std::move(fc));
-      feature_curves_.push_back(c);
     }
+    feature_curves_.insert(feature_curves_.end(), curves.begin(), curves.end());
     return result;
   }
 
@@ -223,30 +207,40 @@ class Motorcycle_graph {
 
   /// Flat path removal (remove_flat_paths.h) on the current paths, with the speeds of the last
   /// `trace()` for the paths it resumes.
-  Removal_statistics remove_flat_paths(const Removal_options& options = Removal_options()) {
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{alpha, epsilon} the path cost (see `path_cost()`) \cgalParamNEnd
+  ///   \cgalParamNBegin{eta} paths with F(W) > eta are removed, `double`, default 0 \cgalParamNEnd
+  ///   \cgalParamNBegin{smoothness} the boundary smoothness criterion, `bool`, default `true` \cgalParamNEnd
+  ///   \cgalParamNBegin{smooth_angle} its angle P, `double` in [0, pi] (radians), default 25 degrees \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  /// \throws std::invalid_argument if `smooth_angle` is outside [0, pi] (a value in degrees, likely).
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  Removal_statistics remove_flat_paths(const NamedParameters& np = parameters::default_values()) {
+    const internal::Removal_parameters options = internal::Removal_parameters::from(np);
     auto kink = [this, &options](int v, int h) {
-      // the outgoing halfedges before and after h around v
-      int before = h;
-      while (topology_.next_around_source(before) != h) before = topology_.next_around_source(before);
-      const int after = topology_.next_around_source(h);
-      const auto d1 = traits_.construct_vector_3_object()(points_[topology_.target[before]], points_[v]);
-      const auto d2 = traits_.construct_vector_3_object()(points_[v], points_[topology_.target[after]]);
-      return dihedral_angle_exceeds(d1, d2, options.smooth_angle, traits_);
+      return internal::boundary_kink(topology_, points_, v, h, options.smooth_angle, traits_);
     };
     const Removal_statistics stats = with_speed_policy([&](const auto& speed) {
-      internal::Flat_path_remover<std::decay_t<decltype(speed)>, Seed_order> remover(
-          topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
-      return remover.run(options, kink);
+      using Flipper = internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order>;
+      Flipper flipper(topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
+      return internal::Flat_path_remover<std::decay_t<decltype(speed)>, Seed_order>(topology_, state_, flipper)
+          .run(options, kink);
     });
     drop_empty_paths();
+    last_removal_ = stats;
     return stats;
   }
 
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
+    if (state_.paths.empty() && pending_.empty() && feature_curves_.empty() && !seeded_) return;  // nothing to clear
     state_ = internal::Tracing_state(topology_);
     pending_.clear();
     feature_curves_.clear();
+    seeded_ = false;
+    last_flip_ = Flip_statistics();
+    last_removal_ = Removal_statistics();
   }
 
   /// The PF operation alone, at the vertex `position` (>= 1) of path `path`: truncates the path
@@ -256,21 +250,32 @@ class Motorcycle_graph {
   bool flip(std::size_t path, std::size_t position) {
     return with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
-          topology_, state_, dihedral_angles(), speed, Seed_order{this}, Path_cost_parameters());
+          topology_, state_, dihedral_angles(), speed, Seed_order{this}, internal::Path_cost());
       return flipper.flip(static_cast<int>(path), static_cast<int>(position));
     });
   }
 
   /// Path flipping (PF) on the current paths, with the speeds of the last `trace()`; see
   /// path_flipping.h. Paths of kind `cut` are never truncated. Returns the iterations, the
-  /// candidates evaluated and G_W before and after.
-  Flip_statistics flip_paths(const Flip_options& options = Flip_options()) {
+  /// candidates evaluated and G_W before and after. `on_flip(const Flip_step&)` is called after each
+  /// applied operation.
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{alpha, epsilon} the path cost (see `path_cost()`) \cgalParamNEnd
+  ///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
+  ///   \cgalParamNBegin{random_seed} the seed of the random search, `unsigned`, default 0 \cgalParamNEnd
+  ///   \cgalParamNBegin{number_of_iterations} the most operations applied, `std::size_t`, default unbounded \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  template <typename NamedParameters = parameters::Default_named_parameters, typename OnFlip = internal::Ignore_flips>
+  Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(), const OnFlip& on_flip = OnFlip()) {
+    const internal::Flip_parameters options = internal::Flip_parameters::from(np);
     const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
           topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
-      return flipper.run(options);
+      return flipper.run(options, on_flip);
     });
     drop_empty_paths();
+    last_flip_ = stats;
     return stats;
   }
 
@@ -363,32 +368,36 @@ class Motorcycle_graph {
     return s;
   }
 
+  /// What the last `flip_paths()` and `remove_flat_paths()` did (zero if they did not run since
+  /// the last `clear_paths()`).
+  const Flip_statistics& last_flip_statistics() const { return last_flip_; }
+  const Removal_statistics& last_removal_statistics() const { return last_removal_; }
+
   bool is_extraordinary(vertex_descriptor v) const { return topology_.is_extraordinary(index(v)); }
 
   /// theta(e) of every edge, by edge index (computed on first use; see dihedral_angles.h).
   const std::vector<double>& dihedral_angles() const {
-    if (theta_.empty() && topology_.number_of_edges() > 0) {
-      theta_.resize(topology_.number_of_edges());
-      fill_dihedral_angles();
-    }
+    if (theta_.empty() && topology_.number_of_edges() > 0) theta_ = internal::dihedral_angles(topology_, points_, traits_);
     return theta_;
   }
 
-  /// F(W) of path `i` (path_cost.h).
-  double path_cost(std::size_t i, const Path_cost_parameters& c = Path_cost_parameters()) const {
-    return internal::path_cost(topology_, state_.paths[i], dihedral_angles(), c);
+  /// F(W) of path `i` (path_cost.h); named parameters `alpha` and `epsilon` as for `qmp::path_cost()`.
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  double path_cost(std::size_t i, const NamedParameters& np = parameters::default_values()) const {
+    return internal::Path_cost::from(np)(topology_, state_.paths[i], dihedral_angles());
   }
 
   /// G_W, the sum of F(W) over the paths.
-  double cost(const Path_cost_parameters& c = Path_cost_parameters()) const {
-    double g = 0;
-    for (std::size_t i = 0; i < number_of_paths(); ++i) g += path_cost(i, c);
-    return g;
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  double cost(const NamedParameters& np = parameters::default_values()) const {
+    return internal::Path_cost::from(np)(topology_, state_.paths, dihedral_angles());
   }
 
-  /// The share of the feature weight on paths; feature edges have theta > `rho`, decided with
-  /// `dihedral_angle_exceeds()` on the face normals.
-  Feature_coverage feature_coverage(double rho = 0.4) const {
+  /// The share of the feature weight on paths; feature edges have theta > `rho` (named parameter,
+  /// default 0.4), decided with `dihedral_angle_exceeds()` on the face normals.
+  template <typename NamedParameters = parameters::Default_named_parameters>
+  Feature_coverage feature_coverage(const NamedParameters& np = parameters::default_values()) const {
+    const double rho = CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::rho), 0.4);
     const std::vector<double>& theta = dihedral_angles();
     Feature_coverage c;
     double total = 0, on_paths = 0;
@@ -406,13 +415,7 @@ class Motorcycle_graph {
   }
 
   /// Whether edge `e` (internal index) has a dihedral angle above `rho`, by an exact predicate.
-  bool is_feature_edge(int e, double rho) const {
-    if (topology_.is_border_edge(e)) return false;
-    const auto n1 = face_normal(topology_.face[2 * e]), n2 = face_normal(topology_.face[2 * e + 1]);
-    const typename GeomTraits::Vector_3 null = CGAL::NULL_VECTOR;
-    if (n1 == null || n2 == null) return false;
-    return dihedral_angle_exceeds(n1, n2, rho, traits_);
-  }
+  bool is_feature_edge(int e, double rho) const { return internal::is_sharp_edge(topology_, points_, e, rho, traits_); }
   /// @}
 
   /// \name Access to the internal numbering (vertex and face indices of the index maps)
@@ -427,11 +430,6 @@ class Motorcycle_graph {
   /// @}
 
  private:
-  struct Pending {
-    int path;
-    int halfedge;
-  };
-
   // Which of two particles meeting head-on inside an edge, having entered it at the same time,
   // keeps the edge: the one whose seed comes first in lexicographic order of points (then of the
   // other end of the seed edge), so that the choice does not depend on the numbering.
@@ -451,7 +449,7 @@ class Motorcycle_graph {
   void run_engine(const SpeedPolicy& speed) {
     const Seed_order seed_order{this};
     internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
-    for (const Pending& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
+    for (const internal::Pending_particle& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
     pending_.clear();
     engine.run();
     drop_empty_paths();
@@ -465,39 +463,10 @@ class Motorcycle_graph {
     return f(internal::Time_table_speed{&travel_time_});
   }
 
-  int halfedge_between(int a, int b) const {
-    int h = topology_.out[a];
-    while (topology_.target[h] != b) h = topology_.next_around_source(h);
-    return h;
-  }
-
   // Euclidean edge lengths, by edge index, computed once: every speed-controlled trace needs them.
   const std::vector<double>& edge_lengths() const {
-    if (length_.empty() && topology_.number_of_edges() > 0) {
-      length_.resize(topology_.number_of_edges());
-      for (int e = 0; e < topology_.number_of_edges(); ++e)
-        length_[e] = std::sqrt(CGAL::to_double(traits_.compute_squared_distance_3_object()(
-            points_[topology_.target[2 * e]], points_[topology_.target[2 * e + 1]])));
-    }
+    if (length_.empty() && topology_.number_of_edges() > 0) length_ = internal::edge_lengths(topology_, points_);
     return length_;
-  }
-
-  typename GeomTraits::Vector_3 face_normal(int f) const {
-    const int h = topology_.face_halfedge[f];
-    const int a = topology_.source(h), b = topology_.target[h], c = topology_.target[topology_.next[h]],
-              d = topology_.target[topology_.next[topology_.next[h]]];
-    auto vector = traits_.construct_vector_3_object();
-    return traits_.construct_cross_product_vector_3_object()(vector(points_[a], points_[c]), vector(points_[b], points_[d]));
-  }
-
-  void fill_dihedral_angles() const {
-    for (int e = 0; e < topology_.number_of_edges(); ++e) {
-      if (topology_.is_border_edge(e)) {
-        theta_[e] = 0;
-        continue;
-      }
-      theta_[e] = internal::angle_between(face_normal(topology_.face[2 * e]), face_normal(topology_.face[2 * e + 1]), traits_);
-    }
   }
 
   // Paths that never crossed an edge (their first edge went to another path) carry nothing.
@@ -525,12 +494,15 @@ class Motorcycle_graph {
   std::vector<vertex_descriptor> vertices_;
   std::vector<face_descriptor> faces_;
   std::vector<Point_3> points_;
-  std::vector<Pending> pending_;
+  std::vector<internal::Pending_particle> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
   std::vector<double> travel_time_;    // per edge, of the last trace; empty for Constant_speed
   mutable std::vector<double> theta_;   // dihedral angles, on first use
   mutable std::vector<double> length_;  // edge lengths, on first use
   std::vector<internal::Feature_curve_record> feature_curves_;
+  bool seeded_ = false;
+  Flip_statistics last_flip_;
+  Removal_statistics last_removal_;  // extraordinary vertices marked traced, which clear_paths() must undo
 };
 
 }  // namespace qmp

@@ -4,40 +4,40 @@
 // is flat across e, pi where it folds back. Border edges get 0. The normal of a quad is the cross
 // product of its diagonals: twice its vector area, well defined for non-planar quads (where the
 // normal of one corner triangle, as `CGAL::approximate_dihedral_angle` uses, depends on the corner).
-// A face of zero area has no normal; its edges get 0 rather than NaN.
+//
+// Degenerate faces are decided explicitly, not by the sign of a rounded zero: a face whose vector
+// area is zero (all four vertices at one point, two opposite vertices at one point, a quad folded
+// onto a line, a "bow tie" whose diagonals are parallel) has no normal, and its edges get theta = 0:
+// they are neither feature edges nor fast edges for speed control, and a path along them costs
+// what a path along flat edges costs. Each diagonal is scaled by a power of two (exactly) before
+// the cross product, so that quads of any size, 1e-300 or 1e300, get the same normal as the same
+// quad at unit size: without it the cross product of tiny quads underflows to zero and that of
+// huge ones overflows.
 //
 // The angle is evaluated as atan2(|n1 x n2|, n1 . n2), accurate near 0 and pi where acos is not.
 // These values feed speeds and costs (doubles); decisions that compare an angle with a threshold
-// use `dihedral_angle_exceeds()`, which compares squared cosines without square roots.
+// (feature edges, the smoothness criterion) use `dihedral_angle_exceeds()`, which compares squared
+// cosines without square roots. `compute_dihedral_angles()` writes the same values that the stages
+// of `Motorcycle_graph` use.
 #ifndef QMP_DIHEDRAL_ANGLES_H
 #define QMP_DIHEDRAL_ANGLES_H
 
+#include <qmp/internal/Quad_topology.h>
 #include <qmp/parameters.h>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/number_utils.h>
+#include <CGAL/Origin.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace qmp {
 
-/// The quad normal of `f`, unnormalised: the cross product of its diagonals. Null for a face of
-/// zero vector area.
-template <typename FaceGraph, typename VertexPointMap, typename GeomTraits>
-typename GeomTraits::Vector_3 quad_normal(typename boost::graph_traits<FaceGraph>::face_descriptor f,
-                                          const FaceGraph& g, VertexPointMap vpm, const GeomTraits& traits) {
-  const auto h = halfedge(f, g);
-  const auto& p0 = get(vpm, source(h, g));
-  const auto& p1 = get(vpm, target(h, g));
-  const auto& p2 = get(vpm, target(next(h, g), g));
-  const auto& p3 = get(vpm, target(next(next(h, g), g), g));
-  auto vector = traits.construct_vector_3_object();
-  return traits.construct_cross_product_vector_3_object()(vector(p0, p2), vector(p1, p3));
-}
-
-/// Whether the angle between the (non-null) normals `n1` and `n2` exceeds `bound` (radians, in
+/// Whether the angle between the (non-null) vectors `n1` and `n2` exceeds `bound` (radians, in
 /// [0, pi]), decided on the sign and the square of the cosine, without square root or arccosine.
 template <typename GeomTraits>
 bool dihedral_angle_exceeds(const typename GeomTraits::Vector_3& n1, const typename GeomTraits::Vector_3& n2,
@@ -53,20 +53,90 @@ bool dihedral_angle_exceeds(const typename GeomTraits::Vector_3& n1, const typen
 
 namespace internal {
 
-/// The angle between two face normals in [0, pi]; 0 if either is null (a degenerate face).
+/// `v` times a power of two that brings its largest coordinate into [1, 2) (exact); `v` itself if
+/// it is null or not finite.
+template <typename GeomTraits>
+typename GeomTraits::Vector_3 scaled_to_unit_size(const typename GeomTraits::Vector_3& v, const GeomTraits& traits) {
+  const double largest = std::max({std::fabs(CGAL::to_double(v.x())), std::fabs(CGAL::to_double(v.y())),
+                                   std::fabs(CGAL::to_double(v.z()))});
+  if (!(largest > 0) || !std::isfinite(largest)) return v;
+  const int exponent = std::ilogb(largest);
+  // two half steps: 2^-exponent alone overflows for subnormal coordinates
+  const double half = std::ldexp(1.0, -(exponent / 2)), rest = std::ldexp(1.0, -(exponent - exponent / 2));
+  auto scale = traits.construct_scaled_vector_3_object();
+  return scale(scale(v, typename GeomTraits::FT(half)), typename GeomTraits::FT(rest));
+}
+
+/// The normal of the quad (p0, p1, p2, p3): the cross product of its diagonals, each scaled to unit
+/// size first (see the top of this file). Null exactly when the quad has zero vector area.
+template <typename GeomTraits>
+typename GeomTraits::Vector_3 quad_normal(const typename GeomTraits::Point_3& p0, const typename GeomTraits::Point_3& p1,
+                                          const typename GeomTraits::Point_3& p2, const typename GeomTraits::Point_3& p3,
+                                          const GeomTraits& traits) {
+  auto vector = traits.construct_vector_3_object();
+  return traits.construct_cross_product_vector_3_object()(scaled_to_unit_size(vector(p0, p2), traits),
+                                                          scaled_to_unit_size(vector(p1, p3), traits));
+}
+
+/// The normal of face `f` of `m`, whose vertex points are `points` (by vertex index).
+template <typename GeomTraits>
+typename GeomTraits::Vector_3 face_normal(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points,
+                                          int f, const GeomTraits& traits) {
+  const int h = m.face_halfedge[f];
+  return quad_normal(points[m.source(h)], points[m.target[h]], points[m.target[m.next[h]]],
+                     points[m.target[m.next[m.next[h]]]], traits);
+}
+
+template <typename GeomTraits>
+bool is_null(const typename GeomTraits::Vector_3& n) {
+  return n == typename GeomTraits::Vector_3(CGAL::NULL_VECTOR);
+}
+
+/// The angle between two face normals in [0, pi]; 0 if either is null (a face without normal).
 template <typename GeomTraits>
 double angle_between(const typename GeomTraits::Vector_3& n1, const typename GeomTraits::Vector_3& n2,
                      const GeomTraits& traits) {
+  if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) return 0.;
   const double cross = std::sqrt(CGAL::to_double(
       traits.compute_squared_length_3_object()(traits.construct_cross_product_vector_3_object()(n1, n2))));
   const double dot = CGAL::to_double(traits.compute_scalar_product_3_object()(n1, n2));
-  return std::atan2(cross, dot);  // atan2(0, 0) = 0: no NaN for a null normal
+  return std::atan2(cross, dot);  // cross >= 0 and not both zero: the normals are not null
+}
+
+/// theta of edge `e` of `m`.
+template <typename GeomTraits>
+double dihedral_angle(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int e,
+                      const GeomTraits& traits) {
+  if (m.is_border_edge(e)) return 0.;
+  return angle_between(face_normal(m, points, m.face[2 * e], traits), face_normal(m, points, m.face[2 * e + 1], traits),
+                       traits);
+}
+
+/// theta of every edge of `m`, by edge index.
+template <typename GeomTraits>
+std::vector<double> dihedral_angles(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points,
+                                    const GeomTraits& traits) {
+  std::vector<double> theta(m.number_of_edges());
+  for (int e = 0; e < m.number_of_edges(); ++e) theta[e] = dihedral_angle(m, points, e, traits);
+  return theta;
+}
+
+/// Whether edge `e` of `m` is a feature edge, theta(e) > `rho`, decided with
+/// `dihedral_angle_exceeds()`. Border edges and edges of faces without normal are not.
+template <typename GeomTraits>
+bool is_sharp_edge(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int e, double rho,
+                   const GeomTraits& traits) {
+  if (m.is_border_edge(e)) return false;
+  const auto n1 = face_normal(m, points, m.face[2 * e], traits), n2 = face_normal(m, points, m.face[2 * e + 1], traits);
+  if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) return false;
+  return dihedral_angle_exceeds(n1, n2, rho, traits);
 }
 
 }  // namespace internal
 
 /// Writes into `theta` (a writable edge property map with value type convertible from double) the
-/// unsigned dihedral angle of every edge of `g`, in radians.
+/// unsigned dihedral angle of every edge of `g`, in radians: the values the stages of
+/// `Motorcycle_graph` use (see the top of this file for border edges and degenerate faces).
 ///
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
@@ -82,15 +152,14 @@ void compute_dihedral_angles(const FaceGraph& g, EdgeAngleMap theta,
   const Traits traits = choose_parameter<Traits>(get_parameter(np, CGAL::internal_np::geom_traits));
   const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
                                     get_const_property_map(CGAL::vertex_point, g));
+  auto normal = [&](typename GT::face_descriptor f) {
+    const typename GT::halfedge_descriptor h = halfedge(f, g);
+    return internal::quad_normal(get(vpm, source(h, g)), get(vpm, target(h, g)), get(vpm, target(next(h, g), g)),
+                                 get(vpm, target(next(next(h, g), g), g)), traits);
+  };
   for (typename GT::edge_descriptor e : edges(g)) {
     const typename GT::halfedge_descriptor h = halfedge(e, g);
-    if (is_border_edge(h, g)) {
-      put(theta, e, 0.);
-      continue;
-    }
-    const auto n1 = quad_normal(face(h, g), g, vpm, traits);
-    const auto n2 = quad_normal(face(opposite(h, g), g), g, vpm, traits);
-    put(theta, e, internal::angle_between(n1, n2, traits));
+    put(theta, e, is_border_edge(h, g) ? 0. : internal::angle_between(normal(face(h, g)), normal(face(opposite(h, g), g)), traits));
   }
 }
 

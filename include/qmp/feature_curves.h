@@ -14,8 +14,8 @@
 // they begin the curves that meet this one.)
 //
 // Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
-// Integration (`Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from
-// the start (its vertices are traced at time 0, like extraordinary vertices); a particle continues
+// Integration (`internal::add_feature_curve_paths()`, called by
+// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced at time 0, like extraordinary vertices); a particle continues
 // straight from each end that stopped only because H ended there (type 2: from the ordinary end;
 // type 3: from both ends, the second as a path of its own seeded at the first vertex). No new
 // extraordinary seed is introduced, so the result is still a structured partition.
@@ -23,19 +23,16 @@
 #define QMP_FEATURE_CURVES_H
 
 #include <qmp/internal/Quad_topology.h>
+#include <qmp/internal/Tracing_state.h>
+#include <qmp/parameters.h>
+
+#include <CGAL/Named_function_parameters.h>
 
 #include <algorithm>
 #include <numeric>
 #include <vector>
 
 namespace qmp {
-
-/// The parameters of feature curve extraction.
-struct Feature_curve_options {
-  double rho = 0.4;       ///< flatness threshold: an edge is sharp if theta > rho (radians)
-  std::size_t tau = 15;   ///< shorter curves are discarded (the paper uses 8 to 15 by resolution)
-  bool tagging = true;    ///< drop the sharp edges running alongside a kept curve, one quad away
-};
 
 enum class Feature_curve_type { type1, type2, type3, closed };
 
@@ -51,6 +48,24 @@ inline const char* to_string(Feature_curve_type t) {
 
 namespace internal {
 
+/// The parameters of feature curve extraction, read from named parameters.
+struct Feature_curve_parameters {
+  double rho = 0.4;      // flatness threshold: an edge is sharp if theta > rho (radians)
+  std::size_t tau = 15;  // shorter curves are discarded (the paper uses 8 to 15 by resolution)
+  bool tagging = true;   // drop the sharp edges running alongside a kept curve, one quad away
+
+  template <typename NamedParameters>
+  static Feature_curve_parameters from(const NamedParameters& np) {
+    using CGAL::parameters::choose_parameter;
+    using CGAL::parameters::get_parameter;
+    Feature_curve_parameters p;
+    p.rho = choose_parameter(get_parameter(np, internal_np::rho), p.rho);
+    p.tau = choose_parameter(get_parameter(np, internal_np::tau), p.tau);
+    p.tagging = choose_parameter(get_parameter(np, internal_np::tagging), p.tagging);
+    return p;
+  }
+};
+
 /// A feature curve over the vertex numbering of a `Quad_topology`. For type 2 the extraordinary end
 /// comes first; a closed curve repeats its first vertex at the end.
 struct Feature_curve_record {
@@ -62,7 +77,7 @@ struct Feature_curve_record {
 /// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it.
 inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topology& m, const std::vector<char>& sharp,
                                                                  const std::vector<double>& theta,
-                                                                 const Feature_curve_options& options) {
+                                                                 const Feature_curve_parameters& options) {
   const int ne = m.number_of_edges();
   std::vector<char> in_h(sharp.begin(), sharp.end());
   std::vector<int> order;
@@ -118,8 +133,7 @@ inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topol
     // its edges leave H, kept or not
     std::vector<int> curve_halfedges;
     for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-      int g = m.out[c.vertices[k - 1]];
-      while (m.target[g] != c.vertices[k]) g = m.next_around_source(g);
+      const int g = m.halfedge(c.vertices[k - 1], c.vertices[k]);
       curve_halfedges.push_back(g);
       in_h[g >> 1] = 0;
     }
@@ -148,6 +162,51 @@ inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topol
     curves.push_back(std::move(c));
   }
   return curves;
+}
+
+inline Path_kind path_kind(Feature_curve_type t) {
+  switch (t) {
+    case Feature_curve_type::type1: return Path_kind::feature_type1;
+    case Feature_curve_type::type2: return Path_kind::feature_type2;
+    case Feature_curve_type::type3: return Path_kind::feature_type3;
+    case Feature_curve_type::closed: break;
+  }
+  return Path_kind::feature_closed;
+}
+
+/// Adds the curves to the tracing as paths traced from the start (their vertices traced at time 0,
+/// their edges fixed) and places a particle at each free end into `pending`.
+inline void add_feature_curve_paths(const Quad_topology& m, Tracing_state& state,
+                                    const std::vector<Feature_curve_record>& curves,
+                                    std::vector<Pending_particle>& pending) {
+  for (const Feature_curve_record& c : curves) {
+    const Path_kind kind = path_kind(c.type);
+    const int p = state.new_path(c.vertices.front(), kind, 0.);
+    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
+      const int h = m.halfedge(c.vertices[k - 1], c.vertices[k]);
+      Path_record& r = state.path_to_change(p);
+      if (k == 1) r.first_halfedge = h;
+      r.vertices.push_back(c.vertices[k]);
+      r.times.push_back(0.);
+      state.set_edge_path(Quad_topology::edge(h), p);
+    }
+    Path_record& r = state.path_to_change(p);
+    r.fixed_edges = r.number_of_edges();
+    r.end = c.type == Feature_curve_type::closed ? Path_end::t_junction
+            : m.on_border[r.last()]              ? Path_end::boundary
+            : m.is_extraordinary(r.last())       ? Path_end::extraordinary
+                                                 : Path_end::t_junction;
+    for (int v : c.vertices) state.set_vertex_time(v, 0.);
+    const std::size_t n = c.vertices.size();
+    if (c.free_last) {
+      r.free_end = true;
+      pending.push_back({p, m.straight(m.halfedge(c.vertices[n - 2], c.vertices[n - 1]))});
+    }
+    if (c.free_first) {
+      const int q = state.new_path(c.vertices.front(), kind, 0.);
+      pending.push_back({q, m.straight(m.halfedge(c.vertices[1], c.vertices[0]))});
+    }
+  }
 }
 
 }  // namespace internal

@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <string>
 #include <vector>
 
 namespace qmp {
@@ -127,6 +128,21 @@ template <typename PolygonMesh>
 void refine_quad_mesh(PolygonMesh& mesh, int steps = 1) {
   CGAL::Subdivision_method_3::PQQ(mesh, CGAL::Linear_mask_3<PolygonMesh>(&mesh, get(CGAL::vertex_point, mesh)),
                                   CGAL::parameters::number_of_iterations(steps));
+}
+
+/// The built-in examples of the tool and the benchmark, by name: `bracket` (`make_bracket()`),
+/// `torus` (48 x 16), `cylinder` (32 x 12). Returns false, leaving `mesh` unchanged, for another name.
+template <typename PolygonMesh>
+bool make_example(const std::string& name, PolygonMesh& mesh) {
+  if (name == "bracket")
+    make_bracket(mesh);
+  else if (name == "torus")
+    make_torus(mesh, 48, 16);
+  else if (name == "cylinder")
+    make_cylinder(mesh, 32, 12);
+  else
+    return false;
+  return true;
 }
 
 }  // namespace qmp

@@ -3,31 +3,78 @@
 // For a path W with edges e_j: C(W) = sum of theta(e_j), the dihedral angles along it; D(W) = the
 // number of its edges with theta <= epsilon (flat edges); F(W) = -C(W) + alpha D(W). Low cost means
 // a path along sharp edges; alpha > 0 penalises long flat paths. The global cost is
-// G_W = sum over the paths of F(W).
+// G_W = sum over the paths of F(W). Path flipping lowers G_W; flat path removal removes the paths
+// of high F(W). Both, and `Motorcycle_graph::path_cost()` / `cost()`, evaluate `internal::Path_cost`
+// below, which `path_cost()` also is.
 #ifndef QMP_PATH_COST_H
 #define QMP_PATH_COST_H
+
+#include <qmp/internal/Quad_topology.h>
+#include <qmp/internal/Tracing_state.h>
+#include <qmp/parameters.h>
+
+#include <CGAL/Named_function_parameters.h>
 
 #include <vector>
 
 namespace qmp {
+namespace internal {
 
-/// The parameters of F(W) = -C(W) + alpha D(W).
-struct Path_cost_parameters {
-  double alpha = 0.4;    ///< weight of the flat edges (the paper uses 0.4 for every model)
-  double epsilon = 1.0;  ///< an edge with theta <= epsilon is flat (1.0 for CAD models, 0.2 for smooth ones)
+/// F(W) = -C(W) + alpha D(W), with the parameters read from named parameters.
+struct Path_cost {
+  double alpha = 0.4;    // weight of the flat edges (the paper uses 0.4 for every model)
+  double epsilon = 1.0;  // an edge with theta <= epsilon is flat (1.0 for CAD models, 0.2 for smooth ones)
+
+  template <typename NamedParameters>
+  static Path_cost from(const NamedParameters& np) {
+    using CGAL::parameters::choose_parameter;
+    using CGAL::parameters::get_parameter;
+    Path_cost c;
+    c.alpha = choose_parameter(get_parameter(np, internal_np::alpha), c.alpha);
+    c.epsilon = choose_parameter(get_parameter(np, internal_np::epsilon), c.epsilon);
+    return c;
+  }
+
+  /// F(W) of the path whose edge angles `angle(0)`, ..., `angle(n - 1)` gives.
+  template <typename Angle>
+  double of_edges(std::size_t n, const Angle& angle) const {
+    double sum = 0;
+    int flat = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double t = angle(k);
+      sum += t;
+      flat += t <= epsilon;
+    }
+    return -sum + alpha * flat;
+  }
+
+  /// F(W) of path `p` of `m`, with the dihedral angle of each edge in `theta` (by edge index).
+  double operator()(const Quad_topology& m, const Path_record& p, const std::vector<double>& theta) const {
+    return of_edges(p.number_of_edges(), [&](std::size_t k) {
+      return theta[Quad_topology::edge(m.halfedge(p.vertices[k], p.vertices[k + 1]))];
+    });
+  }
+
+  /// G_W of `paths`.
+  double operator()(const Quad_topology& m, const std::vector<Path_record>& paths, const std::vector<double>& theta) const {
+    double g = 0;
+    for (const Path_record& p : paths) g += (*this)(m, p, theta);
+    return g;
+  }
 };
 
-/// F(W) of a path whose edges have the dihedral angles `[first, last)`.
-template <typename AngleIterator>
-double path_cost(AngleIterator first, AngleIterator last, const Path_cost_parameters& p = Path_cost_parameters()) {
-  double c = 0;
-  int d = 0;
-  for (; first != last; ++first) {
-    const double theta = *first;
-    c += theta;
-    if (theta <= p.epsilon) ++d;
-  }
-  return -c + p.alpha * d;
+}  // namespace internal
+
+/// F(W) of a path whose edges have the dihedral angles `[first, last)` (radians).
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{alpha} the weight of flat edges, `double`, default 0.4 \cgalParamNEnd
+///   \cgalParamNBegin{epsilon} an edge with theta <= epsilon is flat, `double` (radians), default 1.0 \cgalParamNEnd
+/// \cgalNamedParamsEnd
+template <typename AngleIterator, typename NamedParameters = parameters::Default_named_parameters>
+double path_cost(AngleIterator first, AngleIterator last, const NamedParameters& np = parameters::default_values()) {
+  const std::vector<double> angles(first, last);
+  return internal::Path_cost::from(np).of_edges(angles.size(), [&](std::size_t k) { return angles[k]; });
 }
 
 }  // namespace qmp

@@ -15,95 +15,80 @@
 //    faces of one patch around it, a concave corner.
 // Every path is tried once, in order of decreasing cost at the time it is tried. Feature-curve
 // edges are never removed, nor cut paths (they keep regions disks).
+//
+// The remover is `internal::Flat_path_remover` (internal/Flat_path_remover.h), which applies and
+// undoes its removals with path flipping's PF operation; `Motorcycle_graph::remove_flat_paths()`
+// runs it. The kink test of the smoothness criterion is `internal::boundary_kink()` below.
 #ifndef QMP_REMOVE_FLAT_PATHS_H
 #define QMP_REMOVE_FLAT_PATHS_H
 
-#include <qmp/path_flipping.h>
+#include <qmp/dihedral_angles.h>
+#include <qmp/internal/Quad_topology.h>
+#include <qmp/parameters.h>
+#include <qmp/path_cost.h>
 
-#include <functional>
+#include <CGAL/Named_function_parameters.h>
+
+#include <boost/math/constants/constants.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace qmp {
 
-struct Removal_options {
-  Path_cost_parameters cost;
-  double eta = 0;                               ///< remove paths with F(W) > eta
-  bool smoothness = true;                       ///< the boundary smoothness criterion
-  double smooth_angle = 25 * 3.14159265358979323846 / 180;  ///< P, radians
-};
-
 struct Removal_statistics {
-  std::size_t removed = 0;           ///< paths removed
-  std::size_t tried = 0;             ///< removals applied and measured
-  std::size_t rejected_cost = 0;     ///< undone because G_W rose
-  std::size_t rejected_kink = 0;     ///< undone by the smoothness criterion
+  std::size_t removed = 0;             ///< paths removed
+  std::size_t tried = 0;               ///< removals applied and measured
+  std::size_t rejected_cost = 0;       ///< undone because G_W rose
+  std::size_t rejected_kink = 0;       ///< undone by the smoothness criterion
   std::size_t rejected_structure = 0;  ///< undone because a region was no longer a grid disk
   double cost_before = 0, cost_after = 0;
 };
 
 namespace internal {
 
-/// `kink(v, h)`: whether the two boundary edges beside the outgoing halfedge h of v (the ones
-/// before and after it around v) meet at an angle above P.
-template <typename SpeedPolicy, typename SeedOrder>
-class Flat_path_remover : public Path_flipper<SpeedPolicy, SeedOrder> {
-  using Base = Path_flipper<SpeedPolicy, SeedOrder>;
-  using typename Base::Candidate;
+/// The parameters of flat path removal, read from named parameters.
+struct Removal_parameters {
+  Path_cost cost;
+  double eta = 0;           // remove paths with F(W) > eta
+  bool smoothness = true;   // the boundary smoothness criterion
+  double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // P, radians
 
- public:
-  using Base::Base;
-
-  Removal_statistics run(const Removal_options& options, const std::function<bool(int, int)>& kink) {
-    Removal_statistics stats;
-    double g = this->total_cost();
-    stats.cost_before = g;
-    std::vector<char> tried(this->s_.paths.size(), 0);
-    for (;;) {
-      int best = -1;
-      double best_cost = options.eta;
-      for (std::size_t p = 0; p < this->s_.paths.size(); ++p) {
-        const Path_record& r = this->s_.paths[p];
-        if (tried[p] || r.kind == Path_kind::cut || r.number_of_edges() <= r.fixed_edges) continue;
-        const double c = path_cost(this->m_, r, this->theta_, options.cost);
-        if (c > best_cost) {
-          best_cost = c;
-          best = static_cast<int>(p);
-        }
-      }
-      if (best == -1) break;
-      tried[best] = 1;
-      const Path_record& w = this->s_.paths[best];
-      const std::size_t k0 = w.fixed_edges;
-      // the edges at both ends of the removed part, as halfedges leaving the end vertices
-      const int first = this->halfedge_between(w.vertices[k0], w.vertices[k0 + 1]);
-      const int last = this->halfedge_between(w.last(), w.vertices[w.vertices.size() - 2]);
-      this->enumerate();
-      const double delta = this->apply(Candidate{best, static_cast<int>(k0)});
-      ++stats.tried;
-      bool keep = delta <= 1e-9;
-      if (!keep) ++stats.rejected_cost;
-      if (keep && options.smoothness && (kink(this->m_.source(first), first) || kink(this->m_.source(last), last))) {
-        keep = false;
-        ++stats.rejected_kink;
-      }
-      if (keep && !this->touched_regions_are_grids()) {
-        keep = false;
-        ++stats.rejected_structure;
-      }
-      if (keep) {
-        this->commit();
-        g += delta;
-        ++stats.removed;
-      } else {
-        this->undo();
-      }
-    }
-    stats.cost_after = g;
-    return stats;
+  template <typename NamedParameters>
+  static Removal_parameters from(const NamedParameters& np) {
+    using CGAL::parameters::choose_parameter;
+    using CGAL::parameters::get_parameter;
+    Removal_parameters p;
+    p.cost = Path_cost::from(np);
+    p.eta = choose_parameter(get_parameter(np, internal_np::eta), p.eta);
+    p.smoothness = choose_parameter(get_parameter(np, internal_np::smoothness), p.smoothness);
+    p.smooth_angle = choose_parameter(get_parameter(np, internal_np::smooth_angle), p.smooth_angle);
+    if (!(p.smooth_angle >= 0 && p.smooth_angle <= boost::math::constants::pi<double>()))
+      throw std::invalid_argument("qmp: smooth_angle must be in [0, pi] radians, not " + std::to_string(p.smooth_angle));
+    return p;
   }
 };
 
+/// The kink test of the smoothness criterion: whether the two edges beside the outgoing halfedge
+/// `h` of `v` (the ones before and after it around `v`), which become one side of the merged patch
+/// when `h`'s path is removed, meet at an angle above `smooth_angle`.
+template <typename GeomTraits>
+bool boundary_kink(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int v, int h,
+                   double smooth_angle, const GeomTraits& traits) {
+  int before = h;
+  while (m.next_around_source(before) != h) before = m.next_around_source(before);
+  const int after = m.next_around_source(h);
+  auto vector = traits.construct_vector_3_object();
+  const auto d1 = vector(points[m.target[before]], points[v]);
+  const auto d2 = vector(points[v], points[m.target[after]]);
+  return dihedral_angle_exceeds(d1, d2, smooth_angle, traits);
+}
+
 }  // namespace internal
 }  // namespace qmp
+
+#include <qmp/internal/Flat_path_remover.h>
 
 #endif  // QMP_REMOVE_FLAT_PATHS_H

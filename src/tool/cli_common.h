@@ -2,12 +2,14 @@
 #ifndef QMP_CLI_COMMON_H
 #define QMP_CLI_COMMON_H
 
-#include <qmp/Motorcycle_graph.h>
-#include <qmp/path_cost.h>
+#include <qmp/Partition_recorder.h>
+#include <qmp/partition_quad_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/Color.h>
 #include <CGAL/Surface_mesh.h>
+
+#include <boost/math/constants/constants.hpp>
 
 #include <chrono>
 #include <map>
@@ -53,32 +55,60 @@ class Staged_file {
 /// A colour per patch id, neighbouring ids far apart.
 CGAL::IO::Color patch_colour(std::size_t patch);
 
-/// The options of `qmp partition` that other subcommands (which partition first) share.
+/// The options of `qmp partition` that other subcommands (which partition first) share. The
+/// defaults are the paper's full method: feature curves, speed control, path flipping and flat
+/// path removal with the smoothness criterion.
 struct Partition_options {
-  std::string method = "mcg";  // mcg, sc or pf
-  qmp::Path_cost_parameters cost;
-  double rho = 0.4;  // feature edges, for the feature coverage: theta > rho
+  std::string method = "fc";  // mcg, sc, pf or fc
+  double alpha = 0.4, epsilon = 1.0;  // path cost F = -C + alpha D
+  double rho = 0.4;                   // feature edges (curves and coverage): theta > rho
   qmp::Flip_search search = qmp::Flip_search::greedy;
   unsigned seed = 0;
-  qmp::Feature_curve_options curves;  // fc; its rho is `rho` above
-  bool remove_flat = false;            // fc: flat path removal
-  qmp::Removal_options removal;
+  std::size_t tau = 15;  // fc: feature curves of fewer edges are dropped
+  bool tagging = true;   // fc
+  bool remove_flat = true;  // fc: flat path removal
+  double eta = 0;           // removal: paths with F > eta
+  bool smoothness = true;   // removal: the boundary smoothness criterion
+  double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
+  bool stages = false;      // also run the methods before this one (mcg, sc, pf), for the report
+
+  qmp::Method method_enum() const;
 };
+
+/// Calls `f` with the named parameters of `options` for `method`.
+template <typename F>
+decltype(auto) with_named_parameters(const Partition_options& o, qmp::Method method, F&& f) {
+  return f(qmp::parameters::method(method)
+               .alpha(o.alpha)
+               .epsilon(o.epsilon)
+               .rho(o.rho)
+               .tau(o.tau)
+               .tagging(o.tagging)
+               .remove_flat_paths(o.remove_flat)
+               .eta(o.eta)
+               .smoothness(o.smoothness)
+               .smooth_angle(o.smooth_angle)
+               .flip_search(o.search)
+               .random_seed(o.seed));
+}
 
 /// The columns of the paper's evaluation table, for `fc`: T-junctions and patches before flat path
 /// removal, after it without and with the smoothness criterion; times of each step (ms).
 struct Paper_table {
   std::size_t n_t1 = 0, n_s1 = 0, n_t2 = 0, n_s2 = 0, n_t3 = 0, n_s3 = 0;
   double t_fc = 0, t_sc = 0, t_pf = 0, t_r = 0, t_t = 0;
+  bool has_variant = false;  // N_t2/N_s2 measured (with --stages)
 };
 
-/// What one stage (MCG, SC, PF) gave.
+/// What one stage (MCG, SC, PF, FC, removal) gave.
 struct Stage_result {
   std::string name;
   double cost = 0;
   std::size_t patches = 0, t_junctions = 0;
   qmp::Feature_coverage coverage;
   double ms = 0;
+  std::vector<qmp::Path_snapshot> paths;     // with --stages
+  std::vector<int> face_patch;               // with --stages
 };
 
 /// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
@@ -103,12 +133,12 @@ struct Partition_outcome {
   std::size_t border_edges = 0;
   std::vector<double> path_costs;
   double cost = 0;  // G_W
-  qmp::Path_cost_parameters cost_parameters;
   std::vector<std::pair<std::string, double>> timings_ms;  // by step, in order
   std::vector<Stage_result> stages;
   qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
   std::vector<qmp::internal::Feature_curve_record> feature_curves;  // for fc
+  std::vector<std::size_t> extraordinary_vertices;                 // vertex indices
   bool has_removal = false;
   qmp::Removal_statistics removal;
   Paper_table table;  // for fc

@@ -9,6 +9,8 @@
 
 #include <qmp/generators.h>
 
+#include <boost/math/constants/constants.hpp>
+
 #include <CGAL/Surface_mesh/IO/OFF.h>
 #include <CGAL/Surface_mesh/IO/PLY.h>
 
@@ -33,13 +35,15 @@ const char* const usage_head =
 
 Usage:
   qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--quiet]
+  qmp fit INPUT [partition options] [fit options]      (when built with the B-spline module)
   qmp example NAME -o OUT.off
   qmp --help | --version
 
 qmp partition
   Reads INPUT (.off, .obj or .ply; a pure quad mesh, manifold, consistently oriented), partitions
   it into structured patches (grids of quads with no extraordinary vertex inside, T-junctions
-  allowed) and prints a summary. Without -o or --report nothing is written.
+  allowed) whose boundaries follow the feature curves, and prints a summary. Without -o or
+  --report nothing is written. Partition options:
 )";
 
 const char* const usage_tail =
@@ -80,8 +84,8 @@ Json report_json(const std::string& input, const Partition_options& options, con
                     {"extraordinary_vertices", s.extraordinary_vertices},
                     {"boundary_edges", r.border_edges}};
   report["method"] = options.method;
-  report["parameters"] = {{"alpha", r.cost_parameters.alpha},
-                          {"epsilon", r.cost_parameters.epsilon},
+  report["parameters"] = {{"alpha", options.alpha},
+                          {"epsilon", options.epsilon},
                           {"rho", options.rho},
                           {"search", options.search == qmp::Flip_search::greedy ? "greedy" : "random"},
                           {"seed", options.seed}};
@@ -105,30 +109,51 @@ Json report_json(const std::string& input, const Partition_options& options, con
                                 {"feature_edges", r.coverage.feature_edges},
                                 {"covered_edges", r.coverage.covered_edges}};
   Json stages = Json::array();
-  for (const Stage_result& st : r.stages)
-    stages.push_back({{"name", st.name},
-                      {"cost", st.cost},
-                      {"patches", st.patches},
-                      {"t_junctions", st.t_junctions},
-                      {"feature_coverage", st.coverage.covered},
-                      {"ms", st.ms}});
+  for (const Stage_result& st : r.stages) {
+    Json stage = {{"name", st.name},
+                  {"cost", st.cost},
+                  {"patches", st.patches},
+                  {"t_junctions", st.t_junctions},
+                  {"feature_coverage", st.coverage.covered},
+                  {"ms", st.ms}};
+    if (!st.paths.empty()) {
+      Json stage_paths = Json::array();
+      for (const qmp::Path_snapshot& p : st.paths)
+        stage_paths.push_back({{"vertices", p.vertices},
+                               {"kind", qmp::to_string(p.kind)},
+                               {"seed", p.vertices.front()},
+                               {"end", qmp::to_string(p.end)},
+                               {"cost", p.cost}});
+      stage["paths"] = std::move(stage_paths);
+    }
+    if (!st.face_patch.empty()) stage["face_patch"] = st.face_patch;
+    stages.push_back(std::move(stage));
+  }
   report["stages"] = std::move(stages);
+  if (options.method == "pf" || options.method == "fc")
+    report["path_flipping"] = {{"iterations", r.flips.iterations},
+                               {"candidates_evaluated", r.flips.candidates_evaluated},
+                               {"cost_before", r.flips.cost_before},
+                               {"cost_after", r.flips.cost_after}};
   if (options.method == "fc") {
+    report["parameters"]["tau"] = options.tau;
+    report["parameters"]["tagging"] = options.tagging;
+    report["parameters"]["remove_flat"] = options.remove_flat;
     Json curves = Json::array();
     for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
     report["feature_curves"] = std::move(curves);
     const Paper_table& t = r.table;
-    report["paper_table"] = {{"N_t1", t.n_t1}, {"N_s1", t.n_s1}, {"N_t2", t.n_t2}, {"N_s2", t.n_s2},
-                             {"N_t3", t.n_t3}, {"N_s3", t.n_s3}, {"t_FC_ms", t.t_fc}, {"t_SC_ms", t.t_sc},
-                             {"t_PF_ms", t.t_pf}, {"t_R_ms", t.t_r}, {"t_T_ms", t.t_t}};
-    report["parameters"]["rho"] = options.curves.rho;
-    report["parameters"]["tau"] = options.curves.tau;
-    report["parameters"]["tagging"] = options.curves.tagging;
-    report["parameters"]["remove_flat"] = options.remove_flat;
+    Json table = {{"N_t1", t.n_t1}, {"N_s1", t.n_s1}};
+    // N_t2/N_s2 (removal without the smoothness criterion) and N_t3/N_s3 (with it): the one that ran,
+    // both with --stages
+    if (r.has_removal && (t.has_variant || !options.smoothness)) table.update({{"N_t2", t.n_t2}, {"N_s2", t.n_s2}});
+    if (!r.has_removal || t.has_variant || options.smoothness) table.update({{"N_t3", t.n_t3}, {"N_s3", t.n_s3}});
+    table.update({{"t_FC_ms", t.t_fc}, {"t_SC_ms", t.t_sc}, {"t_PF_ms", t.t_pf}, {"t_R_ms", t.t_r}, {"t_T_ms", t.t_t}});
+    report["paper_table"] = std::move(table);
     if (r.has_removal) {
-      report["parameters"]["eta"] = options.removal.eta;
-      report["parameters"]["smoothness"] = options.removal.smoothness;
-      report["parameters"]["smooth_angle_degrees"] = options.removal.smooth_angle * 180 / 3.14159265358979323846;
+      report["parameters"]["eta"] = options.eta;
+      report["parameters"]["smoothness"] = options.smoothness;
+      report["parameters"]["smooth_angle_degrees"] = options.smooth_angle * 180 / boost::math::constants::pi<double>();
       report["flat_path_removal"] = {{"removed", r.removal.removed},
                                      {"tried", r.removal.tried},
                                      {"rejected_cost", r.removal.rejected_cost},
@@ -136,11 +161,6 @@ Json report_json(const std::string& input, const Partition_options& options, con
                                      {"rejected_structure", r.removal.rejected_structure}};
     }
   }
-  if (options.method == "pf" || options.method == "fc")
-    report["path_flipping"] = {{"iterations", r.flips.iterations},
-                               {"candidates_evaluated", r.flips.candidates_evaluated},
-                               {"cost_before", r.flips.cost_before},
-                               {"cost_after", r.flips.cost_after}};
   report["valid"] = true;  // compute_partition() returns checked partitions only
   Json timings = Json::object();
   for (const auto& t : r.timings_ms) timings[t.first] = t.second;
@@ -191,9 +211,10 @@ int run_partition(const std::vector<std::string>& args) {
     if (options.method == "fc") {
       const Paper_table& t = r.table;
       std::cout << "  feature curves: " << r.feature_curves.size() << "; N_t1/N_s1 " << t.n_t1 << "/" << t.n_s1;
-      if (r.has_removal)
-        std::cout << ", after flat path removal N_t2/N_s2 " << t.n_t2 << "/" << t.n_s2 << " (no smoothness), N_t3/N_s3 "
-                  << t.n_t3 << "/" << t.n_s3 << " (smoothness)";
+      if (r.has_removal && (t.has_variant || !options.smoothness))
+        std::cout << ", after flat path removal without smoothness N_t2/N_s2 " << t.n_t2 << "/" << t.n_s2;
+      if (r.has_removal && (t.has_variant || options.smoothness))
+        std::cout << ", after flat path removal with smoothness N_t3/N_s3 " << t.n_t3 << "/" << t.n_s3;
       std::cout << "\n";
     }
     if (options.method == "pf" || options.method == "fc")
@@ -239,14 +260,7 @@ int run_example(const std::vector<std::string>& args) {
   }
   if (name.empty() || output.empty()) throw Usage_error("qmp example needs a NAME and -o OUT.off");
   Mesh mesh;
-  if (name == "bracket")
-    qmp::make_bracket(mesh);
-  else if (name == "torus")
-    qmp::make_torus(mesh, 48, 16);
-  else if (name == "cylinder")
-    qmp::make_cylinder(mesh, 32, 12);
-  else
-    throw Usage_error("unknown example '" + name + "' (available: bracket, torus, cylinder)");
+  if (!qmp::make_example(name, mesh)) throw Usage_error("unknown example '" + name + "' (available: bracket, torus, cylinder)");
   Staged_file file(output);
   {
     std::ofstream out(file.temporary());

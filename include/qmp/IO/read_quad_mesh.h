@@ -263,7 +263,7 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
 
 inline std::string lowercase_extension(const std::string& file) {
   const std::size_t dot = file.find_last_of('.');
-  if (dot == std::string::npos || file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/'))
+  if (dot == std::string::npos || (file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/')))
     return std::string();
   std::string ext = file.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });

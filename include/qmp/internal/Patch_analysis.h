@@ -17,6 +17,7 @@
 #define QMP_INTERNAL_PATCH_ANALYSIS_H
 
 #include <qmp/internal/Quad_topology.h>
+#include <qmp/internal/Tracing_state.h>
 
 #include <algorithm>
 #include <sstream>
@@ -303,30 +304,93 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
 template <typename SeparatesEdge>
 int label_regions(const Quad_topology& m, const SeparatesEdge& separates_edge, std::vector<int>& region) {
   region.assign(m.number_of_faces(), -1);
+  std::vector<int> faces, stack;
   int count = 0;
-  std::vector<int> stack;
   for (int f0 = 0; f0 < m.number_of_faces(); ++f0) {
     if (region[f0] != -1) continue;
-    region[f0] = count;
-    stack.push_back(f0);
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      const int h0 = m.face_halfedge[f];
-      int h = h0;
-      do {
-        const int g = m.face[h ^ 1];
-        if (g != Quad_topology::null && region[g] == -1 && !separates_edge(Quad_topology::edge(h))) {
-          region[g] = count;
-          stack.push_back(g);
-        }
-        h = m.next[h];
-      } while (h != h0);
-    }
+    faces.clear();
+    // a fresh label is a stamp that no face holds yet
+    flood_region(m, f0, separates_edge, region, count, faces, stack);
     ++count;
   }
   return count;
 }
+
+/// The grid check of the stages that edit paths (cuts, path flipping, flat path removal): the
+/// regions that the current paths of `state` delimit, and whether they are m x n grid disks.
+class Region_checker {
+ public:
+  Region_checker(const Quad_topology& mesh, const Tracing_state& state)
+      : m_(mesh), state_(state), face_stamp_(mesh.number_of_faces(), 0) {}
+
+  bool separates_edge(int e) const { return m_.is_border_edge(e) || state_.edge_path[e] != -1; }
+
+  /// The shape of the region made of `faces`; a region that the analysis finds a grid disk but whose
+  /// grid cannot be built keeps a defect (never seen).
+  Region_shape shape(const std::vector<int>& faces) {
+    auto separates = [this](int h) { return separates_edge(Quad_topology::edge(h)); };
+    Region_shape r = analyse_region(m_, faces, separates, scratch_);
+    if (r.is_grid_disk()) {
+      Grid grid;
+      std::string why;
+      if (!extract_grid(m_, faces, separates, scratch_, grid, why)) r.irregular += 1;
+    }
+    return r;
+  }
+
+  /// The faces of the region of face `f`.
+  std::vector<int> region_of(int f) {
+    std::vector<int> faces;
+    flood_region(m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), faces, stack_);
+    return faces;
+  }
+
+  /// Splits `faces` into the regions the current paths delimit.
+  std::vector<std::vector<int>> split(const std::vector<int>& faces) {
+    const unsigned member = next_stamp();
+    for (int f : faces) face_stamp_[f] = member;
+    const unsigned done = next_stamp();
+    std::vector<std::vector<int>> parts;
+    // the flood marks reached faces `done`; only member faces are reachable from member faces
+    for (int f0 : faces) {
+      if (face_stamp_[f0] != member) continue;
+      parts.emplace_back();
+      flood_region(m_, f0, [this](int e) { return separates_edge(e); }, face_stamp_, done, parts.back(), stack_);
+    }
+    return parts;
+  }
+
+  /// Whether the regions containing the faces `seeds` are all m x n grid disks.
+  bool regions_are_grids(const std::vector<int>& seeds) {
+    if (checked_.size() != face_stamp_.size()) checked_.assign(face_stamp_.size(), 0);
+    ++round_;
+    for (int f : seeds) {
+      if (checked_[f] == round_) continue;
+      const std::vector<int> faces = region_of(f);
+      if (shape(faces).defect() != 0) return false;
+      for (int g : faces) checked_[g] = round_;
+    }
+    return true;
+  }
+
+  Analysis_scratch& scratch() { return scratch_; }
+
+ private:
+  unsigned next_stamp() {
+    if (++stamp_ == 0) {  // wrapped around: clear once every 2^32 floods
+      std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
+      stamp_ = 1;
+    }
+    return stamp_;
+  }
+
+  const Quad_topology& m_;
+  const Tracing_state& state_;
+  Analysis_scratch scratch_;
+  std::vector<unsigned> face_stamp_, checked_;
+  std::vector<int> stack_;
+  unsigned stamp_ = 0, round_ = 0;
+};
 
 }  // namespace internal
 }  // namespace qmp

@@ -63,7 +63,40 @@ struct Quad_topology {
   /// Around the vertex the outgoing halfedges are opposite(h), next(h), next(opposite(next(h))),
   /// ...: the straight one is two steps from opposite(h).
   int straight(int h) const { return next[next[h] ^ 1]; }
+
+  /// The halfedge from vertex `a` to its neighbour `b` (`b` must be a neighbour of `a`).
+  int halfedge(int a, int b) const {
+    int h = out[a];
+    while (target[h] != b) h = next_around_source(h);
+    return h;
+  }
 };
+
+/// Floods the faces reachable from `seed` across edges for which `separates_edge(e)` is false (and
+/// that are not border edges), appending each to `faces` once, in the order a depth-first search
+/// takes them from its stack. `mark[f] == stamp` marks the faces reached; on entry no face of the
+/// region may hold `stamp`. `stack` is scratch.
+template <typename SeparatesEdge, typename Mark>
+void flood_region(const Quad_topology& m, int seed, const SeparatesEdge& separates_edge, std::vector<Mark>& mark,
+                  Mark stamp, std::vector<int>& faces, std::vector<int>& stack) {
+  mark[seed] = stamp;
+  stack.assign(1, seed);
+  while (!stack.empty()) {
+    const int f = stack.back();
+    stack.pop_back();
+    faces.push_back(f);
+    const int h0 = m.face_halfedge[f];
+    int h = h0;
+    do {
+      const int g = m.face[h ^ 1];
+      if (g != Quad_topology::null && mark[g] != stamp && !separates_edge(Quad_topology::edge(h))) {
+        mark[g] = stamp;
+        stack.push_back(g);
+      }
+      h = m.next[h];
+    } while (h != h0);
+  }
+}
 
 /// Copies the connectivity of `g`. `vertex_index` and `face_index` give the numbering of vertices
 /// and faces (an index map initialised on `g`); edges are numbered in the order of `edges(g)`.

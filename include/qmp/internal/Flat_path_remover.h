@@ -1,0 +1,84 @@
+// The flat path remover (remove_flat_paths.h says what and why): each removal is path flipping's
+// PF operation at the first edge after the path's feature-curve part, applied and kept or undone.
+#ifndef QMP_INTERNAL_FLAT_PATH_REMOVER_H
+#define QMP_INTERNAL_FLAT_PATH_REMOVER_H
+
+#include <qmp/internal/Path_flipper.h>
+#include <qmp/internal/Tracing_state.h>
+#include <qmp/remove_flat_paths.h>
+
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+/// `kink(v, h)`: whether the two boundary edges beside the outgoing halfedge h of v meet at an angle
+/// above P (`boundary_kink()`).
+template <typename SpeedPolicy, typename SeedOrder>
+class Flat_path_remover {
+ public:
+  using Flipper = Path_flipper<SpeedPolicy, SeedOrder>;
+
+  Flat_path_remover(const Quad_topology& mesh, Tracing_state& state, Flipper& flipper)
+      : m_(mesh), s_(state), flipper_(flipper) {}
+
+  template <typename Kink>
+  Removal_statistics run(const Removal_parameters& options, const Kink& kink) {
+    Removal_statistics stats;
+    double g = flipper_.total_cost();
+    stats.cost_before = g;
+    std::vector<char> tried(s_.paths.size(), 0);
+    for (;;) {
+      int best = -1;
+      double best_cost = options.eta;
+      for (std::size_t p = 0; p < s_.paths.size(); ++p) {
+        const Path_record& r = s_.paths[p];
+        if (tried[p] || r.kind == Path_kind::cut || r.number_of_edges() <= r.fixed_edges) continue;
+        const double c = options.cost(m_, r, flipper_.theta());
+        if (c > best_cost) {
+          best_cost = c;
+          best = static_cast<int>(p);
+        }
+      }
+      if (best == -1) break;
+      tried[best] = 1;
+      const Path_record& w = s_.paths[best];
+      const std::size_t k0 = w.fixed_edges;
+      // the edges at both ends of the removed part, as halfedges leaving the end vertices
+      const int first = m_.halfedge(w.vertices[k0], w.vertices[k0 + 1]);
+      const int last = m_.halfedge(w.last(), w.vertices[w.vertices.size() - 2]);
+      flipper_.enumerate();
+      const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
+      ++stats.tried;
+      bool keep = delta <= 1e-9;
+      if (!keep) ++stats.rejected_cost;
+      if (keep && options.smoothness && (kink(m_.source(first), first) || kink(m_.source(last), last))) {
+        keep = false;
+        ++stats.rejected_kink;
+      }
+      if (keep && !flipper_.touched_regions_are_grids()) {
+        keep = false;
+        ++stats.rejected_structure;
+      }
+      if (keep) {
+        flipper_.commit();
+        g += delta;
+        ++stats.removed;
+      } else {
+        flipper_.undo();
+      }
+    }
+    stats.cost_after = g;
+    return stats;
+  }
+
+ private:
+  const Quad_topology& m_;
+  Tracing_state& s_;
+  Flipper& flipper_;
+};
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_FLAT_PATH_REMOVER_H

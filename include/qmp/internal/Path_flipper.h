@@ -1,0 +1,328 @@
+// The PF operation and the greedy and random searches of path flipping (path_flipping.h says what
+// and why).
+#ifndef QMP_INTERNAL_PATH_FLIPPER_H
+#define QMP_INTERNAL_PATH_FLIPPER_H
+
+#include <qmp/internal/Patch_analysis.h>
+#include <qmp/internal/Tracing_engine.h>
+#include <qmp/internal/Tracing_state.h>
+#include <qmp/parameters.h>
+#include <qmp/path_cost.h>
+#include <qmp/path_flipping.h>
+
+#include <CGAL/Named_function_parameters.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <unordered_map>
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+/// The parameters of path flipping, read from named parameters.
+struct Flip_parameters {
+  Path_cost cost;
+  Flip_search search = Flip_search::greedy;
+  unsigned random_seed = 0;
+  std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
+
+  template <typename NamedParameters>
+  static Flip_parameters from(const NamedParameters& np) {
+    using CGAL::parameters::choose_parameter;
+    using CGAL::parameters::get_parameter;
+    Flip_parameters p;
+    p.cost = Path_cost::from(np);
+    p.search = choose_parameter(get_parameter(np, internal_np::flip_search), p.search);
+    p.random_seed = choose_parameter(get_parameter(np, CGAL::internal_np::random_seed), p.random_seed);
+    p.max_iterations = choose_parameter(get_parameter(np, CGAL::internal_np::number_of_iterations), p.max_iterations);
+    return p;
+  }
+};
+
+/// A callback that ignores every applied operation.
+struct Ignore_flips {
+  void operator()(const Flip_step&) const {}
+};
+
+/// The PF operation and the searches. Its edits go through the state's change log: `apply()`
+/// opens it, `undo()` and `commit()` close it. Flat path removal uses `enumerate()`, `apply()`,
+/// `touched_regions_are_grids()`, `undo()` and `commit()` for its own removals.
+template <typename SpeedPolicy, typename SeedOrder>
+class Path_flipper {
+ public:
+  using Time = typename SpeedPolicy::Time;
+
+  struct Candidate {
+    int path;
+    int position;  // k: truncate after vertices[k]
+    double delta = 0;
+  };
+
+  Path_flipper(const Quad_topology& mesh, Tracing_state& state, const std::vector<double>& theta,
+               const SpeedPolicy& speed, const SeedOrder& prefer, const Path_cost& cost)
+      : m_(mesh), s_(state), theta_(theta), speed_(speed), prefer_(prefer), cost_(cost), checker_(mesh, state) {}
+
+  double total_cost() const { return cost_(m_, s_.paths, theta_); }
+  double path_cost(const Path_record& p) const { return cost_(m_, p, theta_); }
+  const std::vector<double>& theta() const { return theta_; }
+
+  /// Greedy or random search; `on_flip(const Flip_step&)` is called after each applied operation.
+  template <typename OnFlip = Ignore_flips>
+  Flip_statistics run(const Flip_parameters& options, const OnFlip& on_flip = OnFlip()) {
+    Flip_statistics stats;
+    double g = total_cost();
+    stats.cost_before = g;
+    std::mt19937 rng(options.random_seed);
+    while (stats.iterations < options.max_iterations) {
+      std::vector<Candidate> candidates = enumerate();
+      bool applied = false;
+      if (options.search == Flip_search::greedy) {
+        // An operation changes only what its re-tracing touched; a candidate whose footprint the
+        // last applied operation did not touch would be evaluated to the same result: reuse it.
+        for (Candidate& c : candidates) {
+          auto it = cache_.find(key(c));
+          if (it == cache_.end() || it->second.vertex != s_.paths[c.path].vertices[c.position]) {
+            Cached entry;
+            entry.delta = apply(c);
+            entry.vertex = s_.paths[c.path].vertices[c.position];
+            entry.footprint = footprint_;
+            undo();
+            ++stats.candidates_evaluated;
+            it = cache_.insert_or_assign(key(c), std::move(entry)).first;
+          }
+          c.delta = it->second.rejected ? 0. : it->second.delta;
+        }
+        std::stable_sort(candidates.begin(), candidates.end(),
+                         [](const Candidate& a, const Candidate& b) { return a.delta < b.delta; });
+        for (const Candidate& c : candidates) {
+          if (!(c.delta < -improvement)) break;
+          const double delta = apply(c);
+          if (touched_regions_are_grids()) {
+            forget_touched_candidates();
+            keep(on_flip, stats, g, delta, c);
+            applied = true;
+            break;
+          }
+          undo();
+          cache_[key(c)].rejected = true;  // until something near it changes
+        }
+      } else {
+        std::shuffle(candidates.begin(), candidates.end(), rng);
+        for (const Candidate& c : candidates) {
+          const double delta = apply(c);
+          ++stats.candidates_evaluated;
+          if (delta < -improvement && touched_regions_are_grids()) {
+            keep(on_flip, stats, g, delta, c);
+            applied = true;
+            break;
+          }
+          undo();
+        }
+      }
+      if (!applied) break;
+    }
+    stats.cost_after = g;
+    return stats;
+  }
+
+  /// Applies the PF operation at vertex `position` of path `path` alone, whatever its cost, if it is
+  /// an operation (position >= 1, the path's end not extraordinary) and keeps the partition
+  /// structured. Returns whether it was applied.
+  bool flip(int path, int position) {
+    if (path < 0 || static_cast<std::size_t>(path) >= s_.paths.size()) return false;
+    const Path_record& w = s_.paths[path];
+    if (position < 1 || static_cast<std::size_t>(position) >= w.vertices.size() ||
+        static_cast<std::size_t>(position) < w.fixed_edges || w.fixed_edges == w.number_of_edges() ||
+        m_.is_extraordinary(w.last()))
+      return false;
+    enumerate();
+    apply(Candidate{path, position});
+    if (!touched_regions_are_grids()) {
+      undo();
+      return false;
+    }
+    commit();
+    return true;
+  }
+
+  // Every (path, k) where k >= 1, the path's end is not extraordinary, and another path ends at v_k.
+  std::vector<Candidate> enumerate() {
+    ending_at_.assign(m_.number_of_vertices(), std::vector<int>());
+    for (std::size_t p = 0; p < s_.paths.size(); ++p) ending_at_[s_.paths[p].last()].push_back(static_cast<int>(p));
+    std::vector<Candidate> result;
+    for (std::size_t p = 0; p < s_.paths.size(); ++p) {
+      const Path_record& w = s_.paths[p];
+      // cuts keep every region a disk; a path that is all feature curve is fixed
+      if (w.kind == Path_kind::cut || w.fixed_edges == w.number_of_edges() || m_.is_extraordinary(w.last())) continue;
+      for (std::size_t k = std::max<std::size_t>(1, w.fixed_edges); k < w.vertices.size(); ++k) {
+        const std::vector<int>& e = ending_at_[w.vertices[k]];
+        if (std::any_of(e.begin(), e.end(), [&](int q) { return q != static_cast<int>(p); }))
+          result.push_back(Candidate{static_cast<int>(p), static_cast<int>(k)});
+      }
+    }
+    return result;
+  }
+
+  // Applies the PF operation; returns the change of G_W. `undo()` or `commit()` must follow.
+  double apply(const Candidate& c) {
+    s_.begin_changes();
+    touched_edges_.clear();
+    Path_record& w = s_.path_to_change(c.path);
+    const std::vector<int> tail(w.vertices.begin() + c.position, w.vertices.end());  // v_k .. v_m
+    footprint_ = tail;
+    std::vector<int> freed;
+    for (int v : tail)
+      for (int q : ending_at_[v])
+        if (q != c.path && std::find(freed.begin(), freed.end(), q) == freed.end()) freed.push_back(q);
+    double before = path_cost(w);
+    for (int q : freed) before += path_cost(s_.paths[q]);
+
+    // truncate W
+    for (std::size_t j = tail.size() - 1; j >= 1; --j) {
+      const int e = Quad_topology::edge(m_.halfedge(tail[j - 1], tail[j]));
+      s_.set_edge_path(e, -1);
+      touched_edges_.push_back(e);
+    }
+    w.vertices.resize(static_cast<std::size_t>(c.position) + 1);
+    w.times.resize(w.vertices.size());
+    w.end = Path_end::t_junction;
+    w.lost_halfedge = -1;
+    // take back the last step of each freed particle
+    struct Launch {
+      int path, halfedge;
+      double departure;
+    };
+    std::vector<Launch> launches;
+    std::vector<std::size_t> resumed_from;
+    for (int q : freed) {
+      Path_record& r = s_.path_to_change(q);
+      resumed_from.push_back(r.vertices.size() >= 2 ? r.vertices.size() - 2 : 0);
+      if (r.lost_halfedge != -1) {
+        // stopped inside an edge: re-enter it, unless a path that stays holds it
+        const int e = r.lost_halfedge >> 1;
+        if (s_.edge_path[e] == -1) {
+          launches.push_back({q, r.lost_halfedge, r.times.back()});
+          touched_edges_.push_back(e);
+        }
+      } else if (r.number_of_edges() <= r.fixed_edges) {
+        // a feature curve whose particle had not left its free end (its first edge was taken):
+        // start it again from there
+        const int v = r.last();
+        if (r.free_end && r.vertices.size() >= 2 && m_.is_regular_interior(v)) {
+          const int h = m_.straight(m_.halfedge(r.vertices[r.vertices.size() - 2], v));
+          if (s_.edge_path[h >> 1] == -1) launches.push_back({q, h, r.times.back()});
+        }
+      } else if (r.vertices.size() >= 2) {
+        const int h = m_.halfedge(r.vertices[r.vertices.size() - 2], r.vertices.back());
+        s_.set_edge_path(h >> 1, -1);
+        touched_edges_.push_back(h >> 1);
+        r.vertices.pop_back();
+        r.times.pop_back();
+        launches.push_back({q, h, r.times.back()});
+      }
+    }
+    // The tail's vertices are traced only where a remaining path holds an edge (W's truncated end
+    // does not count) or where they are extraordinary.
+    for (int v : tail) {
+      if (m_.is_extraordinary(v) || m_.on_border[v]) continue;
+      bool held = false;
+      int h = m_.out[v];
+      for (int i = 0; i < m_.valence[v]; ++i, h = m_.next_around_source(h)) {
+        const int owner = s_.edge_path[h >> 1];
+        if (owner != -1 && !(owner == c.path && v == tail.front())) held = true;
+      }
+      const double time = held ? s_.vertex_time[v] : Tracing_state::untraced;
+      if (time != s_.vertex_time[v]) s_.set_vertex_time(v, time);
+    }
+    {
+      Tracing_engine<SpeedPolicy, SeedOrder> engine(m_, s_, speed_, prefer_);
+      for (const Launch& l : launches) engine.launch(l.path, l.halfedge, static_cast<Time>(l.departure));
+      engine.run();
+    }
+    double after = path_cost(w);
+    for (std::size_t i = 0; i < freed.size(); ++i) {
+      const Path_record& r = s_.paths[freed[i]];
+      after += path_cost(r);
+      // what the freed particle went through, and where it stopped
+      footprint_.insert(footprint_.end(), r.vertices.begin() + static_cast<std::ptrdiff_t>(resumed_from[i]), r.vertices.end());
+    }
+    return after - before;
+  }
+
+
+  void undo() { s_.undo_changes(); }
+  void commit() { s_.commit_changes(); }
+
+  // The regions next to the edges the operation changed are m x n grid disks.
+  bool touched_regions_are_grids() {
+    std::vector<int> seeds;
+    auto add = [&](int e) {
+      for (int h : {2 * e, 2 * e + 1})
+        if (m_.face[h] != Quad_topology::null) seeds.push_back(m_.face[h]);
+    };
+    for (int e : touched_edges_) add(e);
+    s_.for_each_changed_edge(add);
+    return checker_.regions_are_grids(seeds);
+  }
+
+ private:
+  struct Cached {
+    double delta = 0;
+    int vertex = -1;        // v_k when evaluated
+    bool rejected = false;  // applying it broke a region
+    std::vector<int> footprint;
+  };
+  static std::uint64_t key(const Candidate& c) {
+    return (static_cast<std::uint64_t>(c.path) << 32) | static_cast<std::uint32_t>(c.position);
+  }
+
+  // After an operation is applied, before its log is closed: drop the cached candidates whose
+  // footprint contains a vertex whose status, or an incident edge's owner, the operation changed.
+  void forget_touched_candidates() {
+    if (changed_stamp_.size() != static_cast<std::size_t>(m_.number_of_vertices()))
+      changed_stamp_.assign(m_.number_of_vertices(), 0);
+    ++stamp_;
+    s_.for_each_changed_edge([&](int e) { changed_stamp_[m_.target[2 * e]] = changed_stamp_[m_.target[2 * e + 1]] = stamp_; });
+    s_.for_each_changed_vertex([&](int v) { changed_stamp_[v] = stamp_; });
+    for (auto it = cache_.begin(); it != cache_.end();) {
+      const std::vector<int>& f = it->second.footprint;
+      if (std::any_of(f.begin(), f.end(), [&](int v) { return changed_stamp_[v] == stamp_; }))
+        it = cache_.erase(it);
+      else
+        ++it;
+    }
+  }
+  // A change is: G_W must drop by more than rounding noise.
+  static constexpr double improvement = 1e-9;
+
+  // Keeps the applied operation `c`, which changed G_W by `delta`.
+  template <typename OnFlip>
+  void keep(const OnFlip& on_flip, Flip_statistics& stats, double& g, double delta, const Candidate& c) {
+    commit();
+    g += delta;
+    ++stats.iterations;
+    on_flip(Flip_step{stats.iterations, g, c.path, s_.paths[c.path].vertices[c.position]});
+  }
+
+  const Quad_topology& m_;
+  Tracing_state& s_;
+  const std::vector<double>& theta_;
+  SpeedPolicy speed_;
+  SeedOrder prefer_;
+  Path_cost cost_;
+  Region_checker checker_;
+  std::vector<std::vector<int>> ending_at_;
+  std::vector<int> touched_edges_;  // edges the operation released (truncated, or taken back)
+  std::vector<int> footprint_;  // vertices the last apply() read or changed
+  std::unordered_map<std::uint64_t, Cached> cache_;
+  std::vector<unsigned> changed_stamp_;
+  unsigned stamp_ = 0;
+};
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_PATH_FLIPPER_H

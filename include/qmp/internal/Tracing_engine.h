@@ -1,0 +1,191 @@
+// The event-driven motorcycle tracer (the rules are in motorcycle_tracing.h).
+#ifndef QMP_INTERNAL_TRACING_ENGINE_H
+#define QMP_INTERNAL_TRACING_ENGINE_H
+
+#include <qmp/internal/Quad_topology.h>
+#include <qmp/internal/Tracing_state.h>
+#include <qmp/motorcycle_tracing.h>
+
+#include <boost/heap/d_ary_heap.hpp>
+
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+/// The event-driven tracer. `SeedOrder` is a strict order on path ids, `prefer(a, b)` true when the
+/// path a keeps an edge on which it meets b head-on, both having entered the edge at the same time.
+/// The engine holds the speed policy and the order by value: they are small, and the engine may
+/// outlive the expressions that made them. Its writes go through the state, so that they are
+/// logged when the caller has opened the state's change log.
+template <typename SpeedPolicy, typename SeedOrder>
+class Tracing_engine {
+ public:
+  using Time = typename SpeedPolicy::Time;
+
+  Tracing_engine(const Quad_topology& mesh, Tracing_state& state, const SpeedPolicy& speed, const SeedOrder& prefer)
+      : mesh_(mesh), state_(state), speed_(speed), prefer_(prefer) {}
+
+  /// Starts the particle of `path` along halfedge `h` (whose source is the path's last vertex) at
+  /// time `departure`. A particle whose first edge is already on a path does not start.
+  void launch(int path, int h, Time departure) {
+    Path_record& record = state_.path_to_change(path);
+    if (record.vertices.size() == 1) record.first_halfedge = h;
+    if (state_.edge_path[Quad_topology::edge(h)] != -1) {
+      record.end = Path_end::t_junction;
+      return;
+    }
+    record.end = Path_end::running;
+    record.lost_halfedge = -1;
+    particles_.push_back(Particle{path, h, departure, departure + speed_.travel_time(h), 0, true});
+    const int p = static_cast<int>(particles_.size()) - 1;
+    state_.in_flight[h] = p;
+    queue_.push(Event{particles_[p].arrival, mesh_.target[h], p, 0});
+  }
+
+  /// Moves every launched particle until all have stopped.
+  void run() {
+    while (!queue_.empty()) {
+      const Event top = queue_.top();
+      queue_.pop();
+      if (!is_current(top)) continue;
+      group_.clear();
+      group_.push_back(top.particle);
+      while (!queue_.empty() && queue_.top().time == top.time && queue_.top().vertex == top.vertex) {
+        const Event e = queue_.top();
+        queue_.pop();
+        if (is_current(e)) group_.push_back(e.particle);
+      }
+      arrive(top.vertex, top.time);
+    }
+  }
+
+ private:
+  struct Particle {
+    int path;
+    int halfedge;  // the edge being crossed, from its source
+    Time departure, arrival;
+    unsigned leg;  // number of edges crossed so far: tells current events from stale ones
+    bool active;
+  };
+  struct Event {
+    Time time;
+    int vertex;
+    int particle;
+    unsigned leg;
+  };
+  struct Later {  // min-heap on (time, vertex, particle)
+    bool operator()(const Event& a, const Event& b) const {
+      if (a.time != b.time) return a.time > b.time;
+      if (a.vertex != b.vertex) return a.vertex > b.vertex;
+      return a.particle > b.particle;
+    }
+  };
+
+  bool is_current(const Event& e) const {
+    const Particle& p = particles_[e.particle];
+    return p.active && p.leg == e.leg;
+  }
+
+  void mark_traced(int v, Time t) {
+    if (state_.vertex_time[v] == Tracing_state::untraced) state_.set_vertex_time(v, static_cast<double>(t));
+  }
+
+  // The particle completes its edge: the edge and its far vertex join its path.
+  void complete_edge(int p, Time t) {
+    Particle& particle = particles_[p];
+    const int h = particle.halfedge;
+    Path_record& record = state_.path_to_change(particle.path);
+    record.vertices.push_back(mesh_.target[h]);
+    record.times.push_back(static_cast<double>(t));
+    state_.set_edge_path(Quad_topology::edge(h), particle.path);
+    state_.in_flight[h] = -1;
+  }
+
+  void stop(int p, Path_end end) {
+    Particle& particle = particles_[p];
+    particle.active = false;
+    if (state_.in_flight[particle.halfedge] == p) state_.in_flight[particle.halfedge] = -1;
+    state_.path_to_change(particle.path).end = end;
+  }
+
+  void go_on(int p, Time t) {
+    Particle& particle = particles_[p];
+    const int h = mesh_.straight(particle.halfedge);
+    if (state_.edge_path[Quad_topology::edge(h)] != -1) {  // cannot happen at an untraced vertex
+      stop(p, Path_end::t_junction);
+      return;
+    }
+    particle.halfedge = h;
+    particle.departure = t;
+    particle.arrival = t + speed_.travel_time(h);
+    ++particle.leg;
+    state_.in_flight[h] = p;
+    queue_.push(Event{particle.arrival, mesh_.target[h], p, particle.leg});
+  }
+
+  void arrive(int v, Time t) {
+    arrivals_.clear();
+    for (int p : group_) {
+      const int h = particles_[p].halfedge;
+      const int q = state_.in_flight[h ^ 1];
+      if (q == -1 || q == p) {
+        arrivals_.push_back(p);
+        continue;
+      }
+      // p and q meet inside the edge: the one that entered it first keeps it.
+      const Particle &pp = particles_[p], &pq = particles_[q];
+      const bool p_keeps = pp.departure != pq.departure ? pp.departure < pq.departure
+                                                        : prefer_(pp.path, pq.path);
+      const int keeper = p_keeps ? p : q, loser = p_keeps ? q : p;
+      complete_edge(keeper, p_keeps ? t : pq.arrival);
+      state_.path_to_change(particles_[loser].path).lost_halfedge = particles_[loser].halfedge;
+      stop(p, Path_end::collision);
+      stop(q, Path_end::collision);
+    }
+    if (arrivals_.empty()) return;
+    for (int p : arrivals_) complete_edge(p, t);
+
+    if (mesh_.on_border[v] || state_.is_traced(v)) {
+      // Every trace so far happened at a time <= t, and arrivals at (t, v) are all in this group:
+      // a traced vertex was traced before.
+      const Path_end end = mesh_.on_border[v]         ? Path_end::boundary
+                           : mesh_.is_extraordinary(v) ? Path_end::extraordinary
+                                                       : Path_end::t_junction;
+      mark_traced(v, t);
+      for (int p : arrivals_) stop(p, end);
+      return;
+    }
+    mark_traced(v, t);
+    if (arrivals_.size() == 1) {
+      go_on(arrivals_[0], t);
+    } else if (arrivals_.size() == 2) {
+      const int a = arrivals_[0], b = arrivals_[1];
+      const int ha = particles_[a].halfedge, hb = particles_[b].halfedge;
+      if (mesh_.straight(ha) == (hb ^ 1)) {  // head-on at the vertex
+        stop(a, Path_end::collision);
+        stop(b, Path_end::collision);
+      } else {
+        // ha = (x -> v) in face f means next(ha) = (v -> y): a comes from x and goes on.
+        const bool a_goes_on = mesh_.next[ha] == (hb ^ 1);
+        stop(a_goes_on ? b : a, Path_end::t_junction);
+        go_on(a_goes_on ? a : b, t);
+      }
+    } else {
+      for (int p : arrivals_) stop(p, Path_end::collision);
+    }
+  }
+
+  const Quad_topology& mesh_;
+  Tracing_state& state_;
+  SpeedPolicy speed_;
+  SeedOrder prefer_;
+  std::vector<Particle> particles_;
+  boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> queue_;
+  std::vector<int> group_, arrivals_;
+};
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_TRACING_ENGINE_H

@@ -1,0 +1,145 @@
+// What the tracing knows of the mesh between runs of the engine: when each vertex was traced, the
+// path of each edge, the paths themselves, and one log of changes that the stages which try an
+// edit and take it back (path flipping, cuts, flat path removal) share.
+#ifndef QMP_INTERNAL_TRACING_STATE_H
+#define QMP_INTERNAL_TRACING_STATE_H
+
+#include <qmp/motorcycle_tracing.h>
+#include <qmp/internal/Quad_topology.h>
+
+#include <limits>
+#include <utility>
+#include <vector>
+
+namespace qmp {
+namespace internal {
+
+/// One particle's track: the vertices from its seed, with the time it reached each.
+struct Path_record {
+  std::vector<int> vertices;
+  std::vector<double> times;  // exact integers under Constant_speed (below 2^53)
+  Path_kind kind = Path_kind::extraordinary;
+  Path_end end = Path_end::running;
+  int first_halfedge = -1;  // the seed edge, from the seed vertex
+  int lost_halfedge = -1;   // for a particle stopped inside an edge kept by the other one: that edge,
+                            // from the path's last vertex (path flipping resumes it from there)
+  std::size_t fixed_edges = 0;  // leading edges that are a feature curve: never flipped nor removed
+  bool free_end = false;        // a feature curve whose particle starts at its last vertex
+
+  int seed() const { return vertices.front(); }
+  int last() const { return vertices.back(); }
+  std::size_t number_of_edges() const { return vertices.size() - 1; }
+};
+
+/// A particle placed on its first edge, waiting for the next trace.
+struct Pending_particle {
+  int path;
+  int halfedge;
+};
+
+/// The tracing state. Every write goes through `set_edge_path()`, `set_vertex_time()`,
+/// `path_to_change()` and `new_path()`; between `begin_changes()` and `undo_changes()` /
+/// `commit_changes()` they are logged, so that an edit of any stage can be taken back exactly.
+/// The log also tells which vertices and edges an edit touched (`changed_edges()`,
+/// `changed_vertices()`), which is what flipping needs to know which cached evaluations are stale.
+class Tracing_state {
+ public:
+  static constexpr double untraced = std::numeric_limits<double>::infinity();
+
+  std::vector<double> vertex_time;  // when a vertex was first traced; +infinity if never
+  std::vector<int> edge_path;       // the path an edge belongs to, -1 if none
+  std::vector<int> in_flight;       // per halfedge: the particle crossing it, -1 (all -1 between runs)
+  std::vector<Path_record> paths;
+
+  explicit Tracing_state(const Quad_topology& mesh)
+      : vertex_time(mesh.number_of_vertices(), untraced),
+        edge_path(mesh.number_of_edges(), -1),
+        in_flight(mesh.number_of_halfedges(), -1),
+        path_logged_(0) {}
+
+  bool is_traced(int v) const { return vertex_time[v] != untraced; }
+
+  int new_path(int seed, Path_kind kind, double time) {
+    Path_record p;
+    p.vertices.push_back(seed);
+    p.times.push_back(time);
+    p.kind = kind;
+    paths.push_back(std::move(p));
+    return static_cast<int>(paths.size()) - 1;
+  }
+
+  void set_edge_path(int e, int path) {
+    if (logging_) edge_log_.emplace_back(e, edge_path[e]);
+    edge_path[e] = path;
+  }
+
+  void set_vertex_time(int v, double time) {
+    if (logging_) vertex_log_.emplace_back(v, vertex_time[v]);
+    vertex_time[v] = time;
+  }
+
+  /// Path `p`, to be changed: while logging, its state before the first change is saved.
+  Path_record& path_to_change(int p) {
+    if (logging_ && static_cast<std::size_t>(p) < paths_before_) {
+      if (path_logged_.size() < paths_before_) path_logged_.resize(paths_before_, 0);
+      if (path_logged_[p] != transaction_) {
+        path_logged_[p] = transaction_;
+        path_log_.emplace_back(p, paths[p]);
+      }
+    }
+    return paths[p];
+  }
+
+  /// Starts logging changes (no log may be open).
+  void begin_changes() {
+    clear_log();
+    logging_ = true;
+    paths_before_ = paths.size();
+    if (++transaction_ == 0) {  // wrapped around: forget every stamp once every 2^32 edits
+      std::fill(path_logged_.begin(), path_logged_.end(), 0u);
+      transaction_ = 1;
+    }
+  }
+  /// Takes back every change since `begin_changes()`, paths added included, and closes the log.
+  void undo_changes() {
+    for (auto it = vertex_log_.rbegin(); it != vertex_log_.rend(); ++it) vertex_time[it->first] = it->second;
+    for (auto it = edge_log_.rbegin(); it != edge_log_.rend(); ++it) edge_path[it->first] = it->second;
+    for (auto it = path_log_.rbegin(); it != path_log_.rend(); ++it) paths[it->first] = std::move(it->second);
+    paths.resize(paths_before_);
+    clear_log();
+  }
+  /// Keeps the changes and closes the log.
+  void commit_changes() { clear_log(); }
+
+  bool is_logging() const { return logging_; }
+  /// The edges and vertices written since `begin_changes()` (with repetitions).
+  template <typename F>
+  void for_each_changed_edge(const F& f) const {
+    for (const auto& c : edge_log_) f(c.first);
+  }
+  template <typename F>
+  void for_each_changed_vertex(const F& f) const {
+    for (const auto& c : vertex_log_) f(c.first);
+  }
+
+ private:
+  void clear_log() {
+    edge_log_.clear();
+    vertex_log_.clear();
+    path_log_.clear();
+    logging_ = false;
+  }
+
+  bool logging_ = false;
+  std::size_t paths_before_ = 0;
+  unsigned transaction_ = 0;
+  std::vector<unsigned> path_logged_;  // per path: the transaction that saved it
+  std::vector<std::pair<int, int>> edge_log_;
+  std::vector<std::pair<int, double>> vertex_log_;
+  std::vector<std::pair<int, Path_record>> path_log_;
+};
+
+}  // namespace internal
+}  // namespace qmp
+
+#endif  // QMP_INTERNAL_TRACING_STATE_H
