@@ -5,6 +5,7 @@
 #include "fit_command.h"
 
 #include "cli_common.h"
+#include "html_view.h"  // --html (the HTML viewer hook)
 
 #include <qmp/bspline/deviation.h>
 #include <qmp/bspline/fit_patches.h>
@@ -50,6 +51,8 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
 #endif
     R"(
     --iges FILE          the same in an IGES file
+    --html FILE          a self-contained HTML page: the sampled surfaces coloured by deviation,
+                         switchable with the partitioned mesh (doc/viewer.md)
     --quiet              no summary on standard output
   Exit status as for `qmp partition`.
 )";
@@ -61,6 +64,7 @@ using qmp::bspline::Patch_surface;
 
 struct Fit_options {
   std::string input, report, surfaces, sampled, step, iges;
+  std::string html;  // --html (the HTML viewer hook)
   int samples_per_quad = 8;
   bool quiet = false;
 };
@@ -86,6 +90,8 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
       o.iges = value();
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
+    } else if (a == "--html") {  // the HTML viewer hook
+      o.html = value();
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -103,7 +109,7 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
 #endif
   // Two outputs on one path, or an output on the input, would silently lose a file.
   std::set<std::string> paths;
-  for (const std::string* f : {&o.report, &o.surfaces, &o.sampled, &o.step, &o.iges}) {
+  for (const std::string* f : {&o.report, &o.surfaces, &o.sampled, &o.step, &o.iges, &o.html}) {
     if (f->empty()) continue;
     const std::string p = std::filesystem::absolute(*f).lexically_normal().string();
     if (p == std::filesystem::absolute(o.input).lexically_normal().string())
@@ -281,7 +287,7 @@ int run_fit(const std::vector<std::string>& args) {
   lap("fit");
   namespace bp = qmp::bspline::parameters;
   const qmp::bspline::Deviation_report d = qmp::bspline::measure_deviation(
-      r.mesh, surfaces, bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty())));
+      r.mesh, surfaces, bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty())));
   lap("deviation");
 
   if (!o.quiet) {
@@ -312,6 +318,12 @@ int run_fit(const std::vector<std::string>& args) {
     std::ofstream out(path, std::ios::binary);
     write_sampled_ply(out, d);
     if (!out) throw std::runtime_error("cannot write " + o.sampled);
+  });
+  // the HTML viewer hook (html_view.h)
+  stage(staged, o.html, [&](const std::string& path) {
+    std::ofstream out(path, std::ios::binary);
+    write_fit_html(out, o.input, partition.method, r, d);
+    if (!out) throw std::runtime_error("cannot write " + o.html);
   });
 #ifdef QMP_WITH_OCCT
   stage(staged, o.step, [&](const std::string& path) { qmp::bspline::write_STEP(path, surfaces); });

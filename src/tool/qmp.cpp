@@ -1,11 +1,13 @@
 // qmp: the command-line tool.
 //
-//   qmp partition INPUT [--method mcg] [-o OUT.ply] [--report REPORT.json]
+//   qmp partition INPUT [--method mcg] [-o OUT.ply] [--report REPORT.json] [--html VIEW.html]
+//   qmp view INPUT REPORT.json -o VIEW.html
 //   qmp example NAME -o OUT.off
 //
 // Every output is written to a temporary file and renamed into place only once everything has been
 // computed and checked: a failing run leaves no partial file behind.
 #include "cli_common.h"
+#include "html_view.h"  // the HTML viewer: --html, qmp view
 
 #include <qmp/generators.h>
 
@@ -32,7 +34,8 @@ const char* const usage_head =
     R"(qmp: feature-aware partitions of quad meshes from the motorcycle graph
 
 Usage:
-  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--quiet]
+  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--html VIEW.html] [--quiet]
+  qmp view INPUT REPORT.json -o VIEW.html
   qmp example NAME -o OUT.off
   qmp --help | --version
 
@@ -46,6 +49,8 @@ const char* const usage_tail =
     R"(    -o, --output FILE    the mesh as PLY, with per-face properties `patch` (int) and a colour
     --report FILE        a JSON report: counts, every path, timings, the patch of every face
                          (schema in doc/report.md)
+    --html FILE          a self-contained HTML page that shows the patches, paths, feature curves
+                         and stages in 3D, offline (doc/viewer.md)
     --quiet              no summary on standard output
   Exit status: 0 on success, 1 for an unreadable or invalid input (the message names the file and
   the offending element), 2 for a bad command line, 3 if no valid partition could be made, 4 if
@@ -65,7 +70,7 @@ Example:
 )";
 
 void print_usage(std::ostream& out) {
-  out << usage_head << partition_options_help << usage_tail;
+  out << usage_head << partition_options_help << usage_tail << view_usage;
 #ifdef QMP_WITH_BSPLINE
   out << fit_usage;
 #endif
@@ -150,7 +155,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
 }
 
 int run_partition(const std::vector<std::string>& args) {
-  std::string input, output, report_file;
+  std::string input, output, report_file, html_file;
   Partition_options options;
   bool quiet = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -164,6 +169,8 @@ int run_partition(const std::vector<std::string>& args) {
       output = value();
     } else if (a == "--report") {
       report_file = value();
+    } else if (a == "--html") {
+      html_file = value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -208,6 +215,12 @@ int run_partition(const std::vector<std::string>& args) {
     std::ofstream out(staged.back().temporary());
     out << report_json(input, options, r).dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + report_file);
+  }
+  if (!html_file.empty()) {  // the HTML viewer (html_view.h)
+    staged.emplace_back(html_file);
+    std::ofstream out(staged.back().temporary(), std::ios::binary);
+    write_partition_html(out, r.mesh, report_json(input, options, r));
+    if (!out) throw std::runtime_error("cannot write " + html_file);
   }
   if (!output.empty()) {
     auto patch_map = r.mesh.add_property_map<Mesh::Face_index, int>("f:patch", -1).first;
@@ -280,6 +293,7 @@ int main(int argc, char** argv) {
     args.erase(args.begin());
     if (command == "partition") return run_partition(args);
     if (command == "example") return run_example(args);
+    if (command == "view") return run_view(args);
 #ifdef QMP_WITH_BSPLINE
     if (command == "fit") return run_fit(args);
 #endif
@@ -288,6 +302,9 @@ int main(int argc, char** argv) {
     std::cerr << "qmp: " << e.what() << "\n(qmp --help shows the usage)\n";
     return exit_usage_error;
   } catch (const qmp::Invalid_mesh_error& e) {
+    std::cerr << "qmp: error: " << e.what() << "\n";
+    return exit_input_error;
+  } catch (const Invalid_report_error& e) {  // qmp view: a report that does not fit its mesh
     std::cerr << "qmp: error: " << e.what() << "\n";
     return exit_input_error;
   } catch (const qmp::Partition_failure& e) {

@@ -1,0 +1,216 @@
+// The HTML viewer (`qmp partition --html`, `qmp view`): the page is opened in headless Chromium,
+// which renders it with SwiftShader; the page computes pixel statistics of its first frame (share
+// of non-background pixels, which patch colours are on the screen) and writes them with any error
+// into #qmp-status, which the test reads from `--dump-dom`. Skipped only where Chromium cannot start.
+#include "test_support.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace {
+
+using Json = nlohmann::json;
+
+std::filesystem::path scratch() {
+  const auto d = std::filesystem::temp_directory_path() / ("qmp_viewer_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& command) {
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+int run_qmp(const std::string& arguments) {
+  const auto d = scratch();
+  return run(std::string(QMP_CLI) + " " + arguments + " >" + (d / "qmp.out").string() + " 2>" + (d / "qmp.err").string());
+}
+
+std::string chromium() {
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome"})
+    if (run(std::string("command -v ") + name + " >/dev/null 2>&1") == 0) return name;
+  return "";
+}
+
+struct Page_run {
+  bool started = false;  // Chromium ran and printed a document
+  std::string dom, log;
+  Json status;           // #qmp-status, or null
+};
+
+// Opens `page` (with the address fragment `fragment`) headless and returns the dumped DOM.
+Page_run open_page(const std::filesystem::path& page, const std::string& fragment) {
+  Page_run r;
+  const std::string browser = chromium();
+  if (browser.empty()) return r;
+  const auto d = scratch();
+  const auto profile = d / ("profile-" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  const std::string command = "timeout 120 " + browser +
+                              " --headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader"
+                              " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
+                              " --disable-sync --user-data-dir=" + profile.string() +
+                              " --enable-logging=stderr --v=0 --window-size=800,560 --virtual-time-budget=3000"
+                              " --dump-dom 'file://" + page.string() + "#" + fragment + "' >" + (d / "dom.html").string() +
+                              " 2>" + (d / "chromium.log").string();
+  run(command);
+  std::filesystem::remove_all(profile);
+  r.dom = slurp(d / "dom.html");
+  r.log = slurp(d / "chromium.log");
+  r.started = r.dom.find("<html") != std::string::npos;
+  std::string open = "id=\"qmp-status\" hidden=\"\">";
+  std::size_t at = r.dom.find(open);
+  if (at == std::string::npos) at = r.dom.find(open = "id=\"qmp-status\" hidden>");
+  if (at != std::string::npos) {
+    const std::size_t from = at + open.size(), to = r.dom.find("</pre>", from);
+    r.status = Json::parse(r.dom.substr(from, to - from), nullptr, false);
+  }
+  return r;
+}
+
+// Console errors and uncaught exceptions, as Chromium logs them.
+std::vector<std::string> console_errors(const std::string& log) {
+  std::vector<std::string> out;
+  std::istringstream in(log);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("Uncaught") != std::string::npos || line.find(":ERROR:CONSOLE") != std::string::npos ||
+        (line.find("CONSOLE") != std::string::npos && line.find("Error") != std::string::npos))
+      out.push_back(line);
+  return out;
+}
+
+#define SKIP_WITHOUT_CHROMIUM(r)                                                                          \
+  if (!(r).started)                                                                                       \
+  GTEST_SKIP() << "Chromium could not be started headless (Debian: apt-get install chromium); log:\n" << (r).log
+
+// Checks a page's status: rendered without error, not blank, the largest patches' colours seen.
+void expect_rendered(const Page_run& r, const std::string& stage, std::size_t patches) {
+  ASSERT_TRUE(r.status.is_object()) << "no status in the page; log:\n" << r.log;
+  EXPECT_EQ(r.status.value("status", ""), "ok") << r.status.dump();
+  EXPECT_TRUE(r.status["errors"].empty()) << r.status.dump();
+  EXPECT_TRUE(console_errors(r.log).empty()) << console_errors(r.log).front();
+  EXPECT_EQ(r.status.value("stage", ""), stage);
+  EXPECT_EQ(r.status.value("patches", 0u), patches);
+  EXPECT_GT(r.status.value("foreground", 0.0), 0.05) << "the page looks blank: " << r.status.dump();
+  EXPECT_GT(r.status.value("distinct_colours", 0), 50) << r.status.dump();
+  // at least 3 of the (up to 12) largest patches show their own colour
+  EXPECT_GE(r.status.value("patch_colours_seen", 0), 3) << r.status.dump();
+  // hovering: the middle of a long path, projected to the screen, picks that path
+  EXPECT_GE(r.status.value("pick_hits", 0), 1) << r.status.dump();
+}
+
+}  // namespace
+
+// One run of fc with --html: the page opens offline and shows the patches.
+TEST(Viewer, PartitionPageRendersThePatches) {
+  const auto d = scratch();
+  const auto off = d / "bracket.off", page = d / "bracket.html", report = d / "bracket.json";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --method fc --report " + report.string() + " --html " + page.string()), 0)
+      << slurp(d / "qmp.err");
+  const std::string html = slurp(page);
+  ASSERT_FALSE(html.empty());
+  // self-contained: no script, style or image is fetched
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_NE(html.find("OrbitControls"), std::string::npos);
+  const Json fc = Json::parse(slurp(report));
+
+  const Page_run r = open_page(page, "selftest");
+  SKIP_WITHOUT_CHROMIUM(r);
+  expect_rendered(r, "fc", fc["patches"].get<std::size_t>());
+  // The stages before fc hold no paths in this report: their numbers are listed, not selectable.
+  EXPECT_NE(r.dom.find("<tr class=\"nogeometry\""), std::string::npos);
+}
+
+// A report with the paths of every stage, composed from runs with each --method: the stage switch
+// shows each of them, with its own patches.
+TEST(Viewer, SwitchesBetweenStages) {
+  const auto d = scratch();
+  const auto off = d / "bracket.off";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
+  std::map<std::string, Json> runs;
+  for (const char* method : {"mcg", "sc", "pf", "fc"}) {
+    const auto report = d / (std::string(method) + ".json");
+    ASSERT_EQ(run_qmp("partition " + off.string() + " --method " + method + " --report " + report.string()), 0);
+    runs[method] = Json::parse(slurp(report));
+  }
+  Json multi = runs["fc"];
+  for (Json& stage : multi["stages"]) {
+    const std::string name = stage["name"];
+    if (name == "fc") continue;  // the last stage: the top-level paths
+    stage["paths"] = runs[name]["paths"];
+    stage["face_patch"] = runs[name]["face_patch"];
+  }
+  const auto report = d / "stages.json", page = d / "stages.html";
+  std::ofstream(report) << multi.dump();
+  ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0) << slurp(d / "qmp.err");
+
+  const Page_run mcg = open_page(page, "selftest&stage=mcg");
+  SKIP_WITHOUT_CHROMIUM(mcg);
+  expect_rendered(mcg, "mcg", runs["mcg"]["patches"].get<std::size_t>());
+  EXPECT_EQ(mcg.dom.find("<tr class=\"nogeometry\""), std::string::npos);  // every stage has its geometry
+  // sc, without patch colours (nor lines, whose antialiased edges on grey look like pastel
+  // colours): the check of the colours must fail on the grey surface
+  const Page_run grey = open_page(page, "selftest&stage=sc&layers=surface");
+  ASSERT_TRUE(grey.status.is_object());
+  EXPECT_EQ(grey.status.value("stage", ""), "sc");
+  EXPECT_EQ(grey.status.value("patches", 0u), runs["sc"]["patches"].get<std::size_t>());
+  EXPECT_EQ(grey.status.value("patch_colours_seen", -1), 0) << grey.status.dump();
+}
+
+// A report that does not belong to the mesh: a clear message, exit status 1, no page.
+TEST(Viewer, RefusesAReportOfAnotherMesh) {
+  const auto d = scratch();
+  const auto bracket = d / "bracket.off", torus = d / "torus.off", report = d / "torus.json", page = d / "wrong.html";
+  ASSERT_EQ(run_qmp("example bracket -o " + bracket.string()), 0);
+  ASSERT_EQ(run_qmp("example torus -o " + torus.string()), 0);
+  ASSERT_EQ(run_qmp("partition " + torus.string() + " --report " + report.string()), 0);
+  EXPECT_EQ(run_qmp("view " + bracket.string() + " " + report.string() + " -o " + page.string()), 1);
+  EXPECT_NE(slurp(d / "qmp.err").find("faces"), std::string::npos) << slurp(d / "qmp.err");
+  EXPECT_FALSE(std::filesystem::exists(page));
+
+  // a path through a vertex the mesh does not have
+  Json j = Json::parse(slurp(report));
+  j["mesh"].erase("faces");
+  j["paths"][0]["vertices"].push_back(1000000);
+  std::ofstream(d / "bad.json") << j.dump();
+  EXPECT_EQ(run_qmp("view " + torus.string() + " " + (d / "bad.json").string() + " -o " + page.string()), 1);
+  EXPECT_NE(slurp(d / "qmp.err").find("1000000"), std::string::npos) << slurp(d / "qmp.err");
+  EXPECT_FALSE(std::filesystem::exists(page));
+
+  EXPECT_EQ(run_qmp("view " + torus.string() + " " + (d / "missing.json").string() + " -o " + page.string()), 1);
+  EXPECT_EQ(run_qmp("view " + torus.string() + " -o " + page.string()), 2);
+}
+
+// `qmp fit --html` (when the tool has the fitting module): the surfaces coloured by deviation.
+TEST(Viewer, FitPageShowsTheDeviation) {
+  const auto d = scratch();
+  if (run_qmp("--help") != 0 || slurp(d / "qmp.out").find("qmp fit") == std::string::npos)
+    GTEST_SKIP() << "this qmp has no fit command (built without the B-spline module)";
+  const auto off = d / "bracket.off", page = d / "fit.html";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
+  ASSERT_EQ(run_qmp("fit " + off.string() + " --method pf --samples-per-quad 2 --html " + page.string()), 0)
+      << slurp(d / "qmp.err");
+  const Page_run r = open_page(page, "selftest");
+  SKIP_WITHOUT_CHROMIUM(r);
+  ASSERT_TRUE(r.status.is_object()) << r.log;
+  EXPECT_EQ(r.status.value("status", ""), "ok") << r.status.dump();
+  EXPECT_GT(r.status.value("foreground", 0.0), 0.05) << r.status.dump();
+  EXPECT_NE(r.dom.find("<h2>Deviation</h2>"), std::string::npos);  // the legend
+  EXPECT_NE(r.dom.find("% of diag.</span>"), std::string::npos);
+}
