@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Makes the figures of doc/figures/ from screenshots of the tool's HTML viewer (doc/viewer.md):
+#   <mesh>_stages.png     the stages side by side, as the paper's Fig. 9: mcg, sc, pf, fc, fc + removal
+#   <mesh>_deviation.png  the B-spline surfaces of `qmp fit` coloured by their deviation from the mesh
+# Usage: doc/figures/make_figures.sh [BUILD_DIR]   (default: build; run from anywhere)
+# Needs the built tool, the shared meshes (../shared/meshes beside the repository), headless
+# Chromium, ImageMagick and jq (Debian: chromium imagemagick jq).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build=$(cd "${1:-$root/build}" && pwd)
+qmp=$build/bin/qmp
+cd "$root"  # the pages name the meshes as ../shared/meshes/...
+meshes=../shared/meshes
+out=$root/doc/figures
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+font=$(fc-match -f '%{file}' 'DejaVu Sans' 2>/dev/null || true)
+
+# shot URL PNG WIDTH,HEIGHT: a headless Chromium screenshot of a page of the viewer.
+shot() {
+  local profile
+  profile=$(mktemp -d)
+  timeout 300 chromium --headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader \
+    --disable-quic --no-first-run --disable-background-networking --disable-component-update --disable-sync \
+    --user-data-dir="$profile" --hide-scrollbars --window-size="$3" --virtual-time-budget=10000 \
+    --screenshot="$2" "file://$1" 2>/dev/null
+  rm -rf "$profile"
+  [ -s "$2" ] || { echo "make_figures: no screenshot of $1" >&2; exit 1; }
+}
+
+# stages NAME MESH VIEW [partition options]: one run per method, composed into one report whose
+# stages all hold their paths (the page's stage switch), then one screenshot per stage.
+stages() {
+  local name=$1 mesh=$2 view=$3
+  shift 3
+  for m in mcg sc pf fc; do
+    "$qmp" partition "$mesh" --method $m "$@" --report "$tmp/$name-$m.json" --quiet
+  done
+  "$qmp" partition "$mesh" --method fc --remove-flat "$@" --report "$tmp/$name-removal.json" --quiet
+  jq --slurpfile mcg "$tmp/$name-mcg.json" --slurpfile sc "$tmp/$name-sc.json" \
+     --slurpfile pf "$tmp/$name-pf.json" --slurpfile fc "$tmp/$name-fc.json" '
+    def geometry($r): . + {paths: $r[0].paths, face_patch: $r[0].face_patch};
+    .stages |= map(if .name == "mcg" then geometry($mcg) elif .name == "sc" then geometry($sc)
+                   elif .name == "pf" then geometry($pf) elif .name == "fc" then geometry($fc) else . end)' \
+     "$tmp/$name-removal.json" > "$tmp/$name-stages.json"
+  "$qmp" view "$mesh" "$tmp/$name-stages.json" -o "$tmp/$name.html" > /dev/null
+  local tiles=()
+  for s in mcg sc pf fc removal; do
+    shot "$tmp/$name.html#figure&stage=$s&view=$view&layers=surface,patches,paths,features,extraordinary,tjunctions" \
+         "$tmp/$name-$s.png" 700,700
+    local label
+    label=$(jq -r --arg s $s '.stages[] | select(.name == $s) |
+      "\(if .name == "removal" then "fc + removal" else .name end): \(.patches) patches, \(.t_junctions) T-junctions, G_W \(.cost | floor)"' \
+      "$tmp/$name-stages.json")
+    convert "$tmp/$name-$s.png" -trim +repage -resize 330x330 -gravity center -background white -extent 340x340 \
+      -gravity south -splice 0x26 ${font:+-font "$font"} -pointsize 13 -annotate +0+5 "$label" "$tmp/$name-$s-tile.png"
+    tiles+=("$tmp/$name-$s-tile.png")
+  done
+  convert "${tiles[@]}" +append -colors 256 -strip "PNG8:$out/${name}_stages.png"
+  echo "wrote $out/${name}_stages.png ($(stat -c %s "$out/${name}_stages.png") bytes)"
+}
+
+# deviation NAME MESH VIEW [fit options]: the page of `qmp fit --html`, its panel with the legend.
+deviation() {
+  local name=$1 mesh=$2 view=$3
+  shift 3
+  "$qmp" fit "$mesh" "$@" --html "$tmp/$name-fit.html" --quiet
+  shot "$tmp/$name-fit.html#view=$view" "$tmp/$name-fit.png" 1100,700
+  convert "$tmp/$name-fit.png" -colors 256 -strip "PNG8:$out/${name}_deviation.png"
+  echo "wrote $out/${name}_deviation.png ($(stat -c %s "$out/${name}_deviation.png") bytes)"
+}
+
+stages rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6
+stages fandisk "$meshes/paper/fandisk.off" -1,0.6,1.4
+stages bunny "$meshes/organic/bunny.obj" 0.3,0.25,1 --epsilon 0.2
+deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 --method fc --samples-per-quad 4
