@@ -98,13 +98,15 @@ std::vector<std::string> console_errors(const std::string& log) {
   GTEST_SKIP() << "Chromium could not be started headless (Debian: apt-get install chromium); log:\n" << (r).log
 
 // Checks a page's status: rendered without error, not blank, the largest patches' colours seen.
-void expect_rendered(const Page_run& r, const std::string& stage, std::size_t patches) {
+void expect_rendered(const Page_run& r, const std::string& stage, std::size_t patches, long t_junctions = -1) {
   ASSERT_TRUE(r.status.is_object()) << "no status in the page; log:\n" << r.log;
   EXPECT_EQ(r.status.value("status", ""), "ok") << r.status.dump();
   EXPECT_TRUE(r.status["errors"].empty()) << r.status.dump();
   EXPECT_TRUE(console_errors(r.log).empty()) << console_errors(r.log).front();
   EXPECT_EQ(r.status.value("stage", ""), stage);
   EXPECT_EQ(r.status.value("patches", 0u), patches);
+  // computed by the viewer from the paths, as the report counts them
+  if (t_junctions >= 0) EXPECT_EQ(r.status.value("t_junctions", -1L), t_junctions);
   EXPECT_GT(r.status.value("foreground", 0.0), 0.05) << "the page looks blank: " << r.status.dump();
   EXPECT_GT(r.status.value("distinct_colours", 0), 50) << r.status.dump();
   // at least 3 of the (up to 12) largest patches show their own colour
@@ -132,7 +134,8 @@ TEST(Viewer, PartitionPageRendersThePatches) {
 
   const Page_run r = open_page(page, "selftest");
   SKIP_WITHOUT_CHROMIUM(r);
-  expect_rendered(r, "fc", fc["patches"].get<std::size_t>());
+  expect_rendered(r, "fc", fc["patches"].get<std::size_t>(), fc["t_junctions"].get<long>());
+  EXPECT_EQ(r.status.value("extraordinary", -1L), fc["mesh"]["extraordinary_vertices"].get<long>());
   // The stages before fc hold no paths in this report: their numbers are listed, not selectable.
   EXPECT_NE(r.dom.find("<tr class=\"nogeometry\""), std::string::npos);
 }
@@ -162,7 +165,7 @@ TEST(Viewer, SwitchesBetweenStages) {
 
   const Page_run mcg = open_page(page, "selftest&stage=mcg");
   SKIP_WITHOUT_CHROMIUM(mcg);
-  expect_rendered(mcg, "mcg", runs["mcg"]["patches"].get<std::size_t>());
+  expect_rendered(mcg, "mcg", runs["mcg"]["patches"].get<std::size_t>(), runs["mcg"]["t_junctions"].get<long>());
   EXPECT_EQ(mcg.dom.find("<tr class=\"nogeometry\""), std::string::npos);  // every stage has its geometry
   // sc, without patch colours (nor lines, whose antialiased edges on grey look like pastel
   // colours): the check of the colours must fail on the grey surface

@@ -102,7 +102,7 @@ Mesh_arrays mesh_arrays(const Mesh& mesh) {
   for (Mesh::Vertex_index v : vertices(mesh)) {
     const auto& p = mesh.point(v);
     for (int k = 0; k < 3; ++k) a.positions.push_back(static_cast<float>(p[k]));
-    a.border[v] = mesh.is_border(v, false);
+    a.border[v] = mesh.is_border(v);
     a.valence[v] = static_cast<std::uint32_t>(mesh.degree(v));
   }
   a.quads.reserve(4 * mesh.number_of_faces());
