@@ -72,3 +72,17 @@ endif()
 if(QMP_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
 endif()
+
+# --- reference manual (Doxygen; `cmake --build build --target doc`) ----------------------------
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(QMP_DOC_OUTPUT ${PROJECT_BINARY_DIR}/doc)
+  configure_file(doc/reference/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc
+    COMMAND ${DOXYGEN_EXECUTABLE} ${PROJECT_BINARY_DIR}/Doxyfile
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    COMMENT "Reference manual: ${QMP_DOC_OUTPUT}/html/index.html"
+    VERBATIM)
+else()
+  message(STATUS "qmp: Doxygen not found (Debian: doxygen), the reference manual target `doc` is not available")
+endif()

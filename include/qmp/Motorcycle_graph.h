@@ -1,19 +1,22 @@
-// The staged partitioning algorithm, in the style of `CGAL::Variational_shape_approximation`:
-// construct on a mesh, run the stages one by one, read the paths and the partition.
-//
-//   qmp::Motorcycle_graph<Mesh> mg(mesh);      // validates the input
-//   mg.add_extraordinary_seeds();              // one particle per edge of each extraordinary vertex
-//   mg.trace();                                // motorcycle tracing, constant speed (MCG)
-//                                              // or mg.trace(qmp::Dihedral_speed()) (SC)
-//   mg.cut_non_disk_regions();                 // extra paths where a region is not a grid disk
-//   mg.flip_paths();                           // path flipping (PF), greedy by default
-//   mg.remove_flat_paths();                    // flat path removal
-//   mg.output_partition(face_patch_map);       // face -> patch id
-//
-// `partition_quad_mesh()` runs the stages of each method in one call. The class holds the state
-// (the mesh's compact connectivity, its points, the paths) and calls the steps, each whole in the
-// header named after it: dihedral_angles.h, speed_control.h, feature_curves.h,
-// cut_non_disk_regions.h, path_flipping.h, remove_flat_paths.h, path_cost.h.
+/// \file Motorcycle_graph.h
+/// The staged partitioning algorithm, in the style of `CGAL::Variational_shape_approximation`:
+/// construct on a mesh, run the stages one by one, read the paths and the partition.
+///
+/// \code
+/// qmp::Motorcycle_graph<Mesh> mg(mesh);      // validates the input
+/// mg.add_extraordinary_seeds();              // one particle per edge of each extraordinary vertex
+/// mg.trace();                                // motorcycle tracing, constant speed (MCG)
+///                                            // or mg.trace(qmp::Dihedral_speed()) (SC)
+/// mg.cut_non_disk_regions();                 // extra paths where a region is not a grid disk
+/// mg.flip_paths();                           // path flipping (PF), greedy by default
+/// mg.remove_flat_paths();                    // flat path removal
+/// mg.output_partition(face_patch_map);       // face -> patch id
+/// \endcode
+///
+/// `partition_quad_mesh()` runs the stages of each method in one call. The class holds the state
+/// (the mesh's compact connectivity, its points, the paths) and calls the steps, each whole in the
+/// header named after it: dihedral_angles.h, speed_control.h, feature_curves.h,
+/// cut_non_disk_regions.h, path_flipping.h, remove_flat_paths.h, path_cost.h.
 #ifndef QMP_MOTORCYCLE_GRAPH_H
 #define QMP_MOTORCYCLE_GRAPH_H
 

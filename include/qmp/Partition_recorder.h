@@ -1,16 +1,19 @@
-// A visitor of `partition_quad_mesh()` / `run_partition_stages()` that records each stage: its wall
-// time and, after each stage that leaves a complete set of paths (trace, cut, flip, removal), a
-// snapshot of the partition: its counts, G_W, feature coverage and, on request, its paths. These
-// are the figures of the paper's evaluation table (N_t, N_s and the times t_FC, t_SC, t_PF, t_R),
-// and what the tool's report and the benchmark print. Both use this recorder.
-//
-//   qmp::Partition_recorder recorder(np);   // the named parameters of the run (alpha, epsilon, rho, ...)
-//   qmp::partition_quad_mesh(mesh, patch, np.visitor(std::ref(recorder)));
-//   for (const qmp::Stage_record& r : recorder.records()) ...  // r.stage, r.ms, r.statistics, r.cost
-//
-// With `removal_variant(true)`, after the flip stage of a run with flat path removal the recorder
-// also runs the removal with the other setting of the smoothness criterion on a copy of the
-// partition (the paper reports both); its record is `variant()`, timed apart from the run.
+/// \file Partition_recorder.h
+/// A visitor of `partition_quad_mesh()` / `run_partition_stages()` that records each stage: its wall
+/// time and, after each stage that leaves a complete set of paths (trace, cut, flip, removal), a
+/// snapshot of the partition: its counts, G_W, feature coverage and, on request, its paths. These
+/// are the figures of the paper's evaluation table (N_t, N_s and the times t_FC, t_SC, t_PF, t_R),
+/// and what the tool's report and the benchmark print. Both use this recorder.
+///
+/// \code
+/// qmp::Partition_recorder recorder(np);   // the named parameters of the run (alpha, epsilon, rho, ...)
+/// qmp::partition_quad_mesh(mesh, patch, np.visitor(std::ref(recorder)));
+/// for (const qmp::Stage_record& r : recorder.records()) ...  // r.stage, r.ms, r.statistics, r.cost
+/// \endcode
+///
+/// With `removal_variant(true)`, after the flip stage of a run with flat path removal the recorder
+/// also runs the removal with the other setting of the smoothness criterion on a copy of the
+/// partition (the paper reports both); its record is `variant()`, timed apart from the run.
 #ifndef QMP_PARTITION_RECORDER_H
 #define QMP_PARTITION_RECORDER_H
 

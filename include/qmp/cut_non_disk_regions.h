@@ -1,19 +1,20 @@
-// Cutting the regions that tracing leaves as non-disks.
-//
-// The motorcycle graph of a mesh with handles, or with a border loop that no extraordinary vertex
-// touches, can leave regions that are annuli, closed tori (a mesh with no extraordinary vertex), or
-// disks whose boundary touches itself at a vertex. Such a region has no grid structure and cannot
-// carry a tensor-product surface. Each is cut by extra straight paths from regular seeds, traced in
-// both directions by the rules of the motorcycle graph against the paths already there, until every
-// region is an m x n grid disk.
-//
-// Greedy: for a bad region, candidate cuts are tried in a canonical order (first the lines through
-// the vertices where the region touches itself or turns concave, then every interior vertex by
-// lexicographic order of its point, along each of its two lines, then single lines into the region
-// from its boundary); the first cut that lowers the region's defect
-// (`internal::Region_shape::defect()`: topology first, then the vertices where the region touches
-// itself) is kept, the others are undone. A cylinder needs two lines across (one leaves a patch
-// touching itself along the line), a torus a loop and then lines across.
+/// \file cut_non_disk_regions.h
+/// Cutting the regions that tracing leaves as non-disks.
+///
+/// The motorcycle graph of a mesh with handles, or with a border loop that no extraordinary vertex
+/// touches, can leave regions that are annuli, closed tori (a mesh with no extraordinary vertex), or
+/// disks whose boundary touches itself at a vertex. Such a region has no grid structure and cannot
+/// carry a tensor-product surface. Each is cut by extra straight paths from regular seeds, traced in
+/// both directions by the rules of the motorcycle graph against the paths already there, until every
+/// region is an m x n grid disk.
+///
+/// Greedy: for a bad region, candidate cuts are tried in a canonical order (first the lines through
+/// the vertices where the region touches itself or turns concave, then every interior vertex by
+/// lexicographic order of its point, along each of its two lines, then single lines into the region
+/// from its boundary); the first cut that lowers the region's defect
+/// (`internal::Region_shape::defect()`: topology first, then the vertices where the region touches
+/// itself) is kept, the others are undone. A cylinder needs two lines across (one leaves a patch
+/// touching itself along the line), a torus a loop and then lines across.
 #ifndef QMP_CUT_NON_DISK_REGIONS_H
 #define QMP_CUT_NON_DISK_REGIONS_H
 

@@ -1,24 +1,25 @@
-// Unsigned dihedral angles of the edges of a quad mesh (paper, section 3.4).
-//
-// theta(e), in [0, pi], is the angle between the normals of the two faces of e: 0 where the surface
-// is flat across e, pi where it folds back. Border edges get 0. The normal of a quad is the cross
-// product of its diagonals: twice its vector area, well defined for non-planar quads (where the
-// normal of one corner triangle, as `CGAL::approximate_dihedral_angle` uses, depends on the corner).
-//
-// Degenerate faces are decided explicitly, not by the sign of a rounded zero: a face whose vector
-// area is zero (all four vertices at one point, two opposite vertices at one point, a quad folded
-// onto a line, a "bow tie" whose diagonals are parallel) has no normal, and its edges get theta = 0:
-// they are neither feature edges nor fast edges for speed control, and a path along them costs
-// what a path along flat edges costs. Each diagonal is scaled by a power of two (exactly) before
-// the cross product, so that quads of any size, 1e-300 or 1e300, get the same normal as the same
-// quad at unit size: without it the cross product of tiny quads underflows to zero and that of
-// huge ones overflows.
-//
-// The angle is evaluated as atan2(|n1 x n2|, n1 . n2), accurate near 0 and pi where acos is not.
-// These values feed speeds and costs (doubles); decisions that compare an angle with a threshold
-// (feature edges, the smoothness criterion) use `dihedral_angle_exceeds()`, which compares squared
-// cosines without square roots. `compute_dihedral_angles()` writes the same values that the stages
-// of `Motorcycle_graph` use.
+/// \file dihedral_angles.h
+/// Unsigned dihedral angles of the edges of a quad mesh (paper, section 3.4).
+///
+/// theta(e), in [0, pi], is the angle between the normals of the two faces of e: 0 where the surface
+/// is flat across e, pi where it folds back. Border edges get 0. The normal of a quad is the cross
+/// product of its diagonals: twice its vector area, well defined for non-planar quads (where the
+/// normal of one corner triangle, as `CGAL::approximate_dihedral_angle` uses, depends on the corner).
+///
+/// Degenerate faces are decided explicitly, not by the sign of a rounded zero: a face whose vector
+/// area is zero (all four vertices at one point, two opposite vertices at one point, a quad folded
+/// onto a line, a "bow tie" whose diagonals are parallel) has no normal, and its edges get theta = 0:
+/// they are neither feature edges nor fast edges for speed control, and a path along them costs
+/// what a path along flat edges costs. Each diagonal is scaled by a power of two (exactly) before
+/// the cross product, so that quads of any size, 1e-300 or 1e300, get the same normal as the same
+/// quad at unit size: without it the cross product of tiny quads underflows to zero and that of
+/// huge ones overflows.
+///
+/// The angle is evaluated as atan2(|n1 x n2|, n1 . n2), accurate near 0 and pi where acos is not.
+/// These values feed speeds and costs (doubles); decisions that compare an angle with a threshold
+/// (feature edges, the smoothness criterion) use `dihedral_angle_exceeds()`, which compares squared
+/// cosines without square roots. `compute_dihedral_angles()` writes the same values that the stages
+/// of `Motorcycle_graph` use.
 #ifndef QMP_DIHEDRAL_ANGLES_H
 #define QMP_DIHEDRAL_ANGLES_H
 

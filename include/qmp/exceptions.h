@@ -1,4 +1,5 @@
-// The exceptions of qmp.
+/// \file exceptions.h
+/// The exceptions of qmp.
 #ifndef QMP_EXCEPTIONS_H
 #define QMP_EXCEPTIONS_H
 

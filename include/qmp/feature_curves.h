@@ -1,24 +1,25 @@
-// Feature curves (paper, section 4.3): straight chains of sharp edges, extracted and added to the
-// tracing as seeds, so that every long feature curve lies on the partition boundaries.
-//
-// Extraction. H is the set of edges with theta > rho (decided with `dihedral_angle_exceeds()` on
-// the quad normals), ordered with the edges incident to an extraordinary vertex first, then by
-// theta descending. The first edge of H is traced straight in both directions by the motorcycle
-// rules restricted to H: a half stops at a border vertex, at an extraordinary vertex, at a vertex of
-// a curve already kept (or of its own curve, which closes it or makes it touch itself), or where the
-// straight next edge is not in H. The two halves form one curve; a curve of fewer than tau edges is
-// discarded. With tagging (on by default), the edges of H parallel to a kept curve across one of
-// its quads (the edge opposite a curve edge in a quad next to it) are dropped: they would make a
-// second curve alongside, one quad away. The curve's edges and the tagged ones leave H; repeat
-// until H is empty. (The edges of a quad that touch the curve at one vertex only are not tagged:
-// they begin the curves that meet this one.)
-//
-// Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
-// Integration (`internal::add_feature_curve_paths()`, called by
-// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced at time 0, like extraordinary vertices); a particle continues
-// straight from each end that stopped only because H ended there (type 2: from the ordinary end;
-// type 3: from both ends, the second as a path of its own seeded at the first vertex). No new
-// extraordinary seed is introduced, so the result is still a structured partition.
+/// \file feature_curves.h
+/// Feature curves (paper, section 4.3): straight chains of sharp edges, extracted and added to the
+/// tracing as seeds, so that every long feature curve lies on the partition boundaries.
+///
+/// Extraction. H is the set of edges with theta > rho (decided with `dihedral_angle_exceeds()` on
+/// the quad normals), ordered with the edges incident to an extraordinary vertex first, then by
+/// theta descending. The first edge of H is traced straight in both directions by the motorcycle
+/// rules restricted to H: a half stops at a border vertex, at an extraordinary vertex, at a vertex of
+/// a curve already kept (or of its own curve, which closes it or makes it touch itself), or where the
+/// straight next edge is not in H. The two halves form one curve; a curve of fewer than tau edges is
+/// discarded. With tagging (on by default), the edges of H parallel to a kept curve across one of
+/// its quads (the edge opposite a curve edge in a quad next to it) are dropped: they would make a
+/// second curve alongside, one quad away. The curve's edges and the tagged ones leave H; repeat
+/// until H is empty. (The edges of a quad that touch the curve at one vertex only are not tagged:
+/// they begin the curves that meet this one.)
+///
+/// Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
+/// Integration (`internal::add_feature_curve_paths()`, called by
+/// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced at time 0, like extraordinary vertices); a particle continues
+/// straight from each end that stopped only because H ended there (type 2: from the ordinary end;
+/// type 3: from both ends, the second as a path of its own seeded at the first vertex). No new
+/// extraordinary seed is introduced, so the result is still a structured partition.
 #ifndef QMP_FEATURE_CURVES_H
 #define QMP_FEATURE_CURVES_H
 

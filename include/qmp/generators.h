@@ -1,6 +1,7 @@
-// Quad meshes made from a few parameters: test cases with known partitions, and the built-in
-// example of the command-line tool, so that qmp builds, tests and demonstrates itself without any
-// external data.
+/// \file generators.h
+/// Quad meshes made from a few parameters: test cases with known partitions, and the built-in
+/// example of the command-line tool, so that qmp builds, tests and demonstrates itself without any
+/// external data.
 #ifndef QMP_GENERATORS_H
 #define QMP_GENERATORS_H
 

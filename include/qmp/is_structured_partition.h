@@ -1,17 +1,18 @@
-// The partition checker: is every patch an m x n grid disk, and are the paths valid?
-//
-// Every partition qmp returns passes this check, and the tests run it on every result. It is
-// independent of how the partition was made: it reads a face -> patch map and, optionally, the
-// paths as vertex sequences.
-//
-// A partition is structured when every patch
-//  - is connected, and a topological disk whose boundary does not touch itself,
-//  - is an m x n grid of quads: no extraordinary vertex inside, exactly four corners, opposite
-//    sides of equal length (checked by walking the grid row by row from a corner).
-// Paths, when given, must each be a straight chain of mesh edges (through regular interior
-// vertices, leaving each on the edge opposite the one it came in), no edge may be on two paths, and
-// the path edges must be exactly the interior edges between different patches: a path edge inside
-// a patch is a dangling path.
+/// \file is_structured_partition.h
+/// The partition checker: is every patch an m x n grid disk, and are the paths valid?
+///
+/// Every partition qmp returns passes this check, and the tests run it on every result. It is
+/// independent of how the partition was made: it reads a face -> patch map and, optionally, the
+/// paths as vertex sequences.
+///
+/// A partition is structured when every patch
+///  - is connected, and a topological disk whose boundary does not touch itself,
+///  - is an m x n grid of quads: no extraordinary vertex inside, exactly four corners, opposite
+///    sides of equal length (checked by walking the grid row by row from a corner).
+/// Paths, when given, must each be a straight chain of mesh edges (through regular interior
+/// vertices, leaving each on the edge opposite the one it came in), no edge may be on two paths, and
+/// the path edges must be exactly the interior edges between different patches: a path edge inside
+/// a patch is a dangling path.
 #ifndef QMP_IS_STRUCTURED_PARTITION_H
 #define QMP_IS_STRUCTURED_PARTITION_H
 

@@ -1,31 +1,32 @@
-// Motorcycle tracing: particles moving straight along the edges of a quad mesh (paper, section
-// 3.1 and 3.3; Eppstein, Goodrich, Kim, Tamstorf, "Motorcycle graphs: canonical quad mesh
-// partitioning", SGP 2008).
-//
-// One engine, driven by an event queue (`boost::heap::d_ary_heap`), traces every variant: the time a
-// particle takes to cross an edge comes from a speed policy. `Constant_speed` crosses every edge in
-// one unit of integer time and gives the canonical motorcycle graph; the speed-controlled variant of
-// the paper is the same engine with another policy.
-//
-// Rules, for a particle arriving at vertex v at time T along edge e:
-//  - if a particle left v along e before and is still on e (they meet inside e), both stop; e joins
-//    the path of the one that entered it first (ties: `Seed_order`), the other path ends before e;
-//  - otherwise e joins the particle's path, and the particle stops if v is on the border, or was
-//    traced before (extraordinary vertices and path vertices, the particle's own included);
-//  - particles reaching an untraced vertex at the same time: two from opposite directions both
-//    stop; two from perpendicular directions follow the right-hand rule (below); three or more
-//    all stop;
-//  - a particle alone at an untraced interior vertex of valence 4 goes on along the straight edge.
-// Right-hand rule, exact on the mesh orientation: of the two incoming edges, let f be the face that
-// contains both, with its vertices in its own counter-clockwise order (..., x, v, y, ...). The
-// particle coming from x goes on, the one coming from y stops.
-//
-// Events at the same time and vertex are processed together, which makes the result independent of
-// the order of vertices, faces and seeds (the queue breaks time ties by vertex index, but groups at
-// different vertices do not interact at equal times).
-//
-// This header holds the public types of tracing; the engine is `internal::Tracing_engine`
-// (internal/Tracing_engine.h), run by the stages of `Motorcycle_graph`.
+/// \file motorcycle_tracing.h
+/// Motorcycle tracing: particles moving straight along the edges of a quad mesh (paper, section
+/// 3.1 and 3.3; Eppstein, Goodrich, Kim, Tamstorf, "Motorcycle graphs: canonical quad mesh
+/// partitioning", SGP 2008).
+///
+/// One engine, driven by an event queue (`boost::heap::d_ary_heap`), traces every variant: the time a
+/// particle takes to cross an edge comes from a speed policy. `Constant_speed` crosses every edge in
+/// one unit of integer time and gives the canonical motorcycle graph; the speed-controlled variant of
+/// the paper is the same engine with another policy.
+///
+/// Rules, for a particle arriving at vertex v at time T along edge e:
+///  - if a particle left v along e before and is still on e (they meet inside e), both stop; e joins
+///    the path of the one that entered it first (ties: `Seed_order`), the other path ends before e;
+///  - otherwise e joins the particle's path, and the particle stops if v is on the border, or was
+///    traced before (extraordinary vertices and path vertices, the particle's own included);
+///  - particles reaching an untraced vertex at the same time: two from opposite directions both
+///    stop; two from perpendicular directions follow the right-hand rule (below); three or more
+///    all stop;
+///  - a particle alone at an untraced interior vertex of valence 4 goes on along the straight edge.
+/// Right-hand rule, exact on the mesh orientation: of the two incoming edges, let f be the face that
+/// contains both, with its vertices in its own counter-clockwise order (..., x, v, y, ...). The
+/// particle coming from x goes on, the one coming from y stops.
+///
+/// Events at the same time and vertex are processed together, which makes the result independent of
+/// the order of vertices, faces and seeds (the queue breaks time ties by vertex index, but groups at
+/// different vertices do not interact at equal times).
+///
+/// This header holds the public types of tracing; the engine is `internal::Tracing_engine`
+/// (internal/Tracing_engine.h), run by the stages of `Motorcycle_graph`.
 #ifndef QMP_MOTORCYCLE_TRACING_H
 #define QMP_MOTORCYCLE_TRACING_H
 

@@ -1,13 +1,16 @@
-// Named parameters of qmp.
-//
-// CGAL's list of named parameters is closed, so qmp declares its own tags and a parameter pack
-// type, `qmp::Named_parameters`, derived from `CGAL::Named_function_parameters`. The pack offers
-// qmp's parameters and every CGAL parameter as member functions, so chains mix both freely:
-//
-//   qmp::parameters::method(qmp::Method::mcg).geom_traits(k).face_index_map(fim)
-//
-// Any function of qmp also accepts a plain CGAL pack (`CGAL::parameters::geom_traits(k)`); CGAL's
-// own `get_parameter` / `choose_parameter` read both.
+/// \file parameters.h
+/// Named parameters of qmp.
+///
+/// CGAL's list of named parameters is closed, so qmp declares its own tags and a parameter pack
+/// type, `qmp::Named_parameters`, derived from `CGAL::Named_function_parameters`. The pack offers
+/// qmp's parameters and every CGAL parameter as member functions, so chains mix both freely:
+///
+/// \code
+/// qmp::parameters::method(qmp::Method::mcg).geom_traits(k).face_index_map(fim)
+/// \endcode
+///
+/// Any function of qmp also accepts a plain CGAL pack (`CGAL::parameters::geom_traits(k)`); CGAL's
+/// own `get_parameter` / `choose_parameter` read both.
 #ifndef QMP_PARAMETERS_H
 #define QMP_PARAMETERS_H
 

@@ -1,13 +1,14 @@
-// One call: a quad mesh in, a face -> patch map out. This header is the only place where a method
-// is a sequence of stages; the tool and the benchmark run it too, and observe the stages through a
-// visitor (the `visitor` named parameter, as in CGAL's `corefine()`).
-//
-//   method  stages, in order
-//   mcg     seeds, trace (constant speed), cut
-//   sc      dihedral_angles, seeds, trace (speed control), cut
-//   pf      dihedral_angles, seeds, trace (speed control), cut, flip
-//   fc      dihedral_angles, seeds, feature_curves, trace (speed control), cut, flip,
-//           and removal with `remove_flat_paths(true)`
+/// \file partition_quad_mesh.h
+/// One call: a quad mesh in, a face -> patch map out. This header is the only place where a method
+/// is a sequence of stages; the tool and the benchmark run it too, and observe the stages through a
+/// visitor (the `visitor` named parameter, as in CGAL's `corefine()`).
+///
+/// | method | stages, in order |
+/// |---|---|
+/// | mcg | seeds, trace (constant speed), cut |
+/// | sc | dihedral_angles, seeds, trace (speed control), cut |
+/// | pf | dihedral_angles, seeds, trace (speed control), cut, flip |
+/// | fc | dihedral_angles, seeds, feature_curves, trace (speed control), cut, flip, and removal with `remove_flat_paths(true)` |
 #ifndef QMP_PARTITION_QUAD_MESH_H
 #define QMP_PARTITION_QUAD_MESH_H
 

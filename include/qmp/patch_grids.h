@@ -1,5 +1,6 @@
-// The grid of each patch of a structured partition: its (m+1) x (n+1) vertices in rows and
-// columns, as surface fitting needs them.
+/// \file patch_grids.h
+/// The grid of each patch of a structured partition: its (m+1) x (n+1) vertices in rows and
+/// columns, as surface fitting needs them.
 #ifndef QMP_PATCH_GRIDS_H
 #define QMP_PATCH_GRIDS_H
 

@@ -1,11 +1,12 @@
-// The cost of a path and of a set of paths (paper, section 3.4).
-//
-// For a path W with edges e_j: C(W) = sum of theta(e_j), the dihedral angles along it; D(W) = the
-// number of its edges with theta <= epsilon (flat edges); F(W) = -C(W) + alpha D(W). Low cost means
-// a path along sharp edges; alpha > 0 penalises long flat paths. The global cost is
-// G_W = sum over the paths of F(W). Path flipping lowers G_W; flat path removal removes the paths
-// of high F(W). Both, and `Motorcycle_graph::path_cost()` / `cost()`, evaluate `internal::Path_cost`
-// below, which `path_cost()` also is.
+/// \file path_cost.h
+/// The cost of a path and of a set of paths (paper, section 3.4).
+///
+/// For a path W with edges e_j: C(W) = sum of theta(e_j), the dihedral angles along it; D(W) = the
+/// number of its edges with theta <= epsilon (flat edges); F(W) = -C(W) + alpha D(W). Low cost means
+/// a path along sharp edges; alpha > 0 penalises long flat paths. The global cost is
+/// G_W = sum over the paths of F(W). Path flipping lowers G_W; flat path removal removes the paths
+/// of high F(W). Both, and `Motorcycle_graph::path_cost()` / `cost()`, evaluate `internal::Path_cost`
+/// below, which `path_cost()` also is.
 #ifndef QMP_PATH_COST_H
 #define QMP_PATH_COST_H
 
