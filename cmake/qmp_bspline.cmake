@@ -36,7 +36,7 @@ endif()
 if(OpenCASCADE_FOUND)
   message(STATUS "qmp: OpenCASCADE ${OpenCASCADE_VERSION} found, building the STEP/IGES export")
   # The toolkits the exporter calls (the imported targets bring their own dependencies).
-  set(QMP_OCCT_LIBRARIES TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKXSBase TKSTEP TKIGES)
+  set(QMP_OCCT_LIBRARIES TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKTopAlgo TKShHealing TKXSBase TKSTEP TKIGES)
   # Shared, with OpenCASCADE private: its public header includes no OpenCASCADE header, so users
   # and the exported package (qmpConfig.cmake) need neither OpenCASCADE's headers nor its CMake
   # configuration, only its shared libraries at run time.

@@ -8,6 +8,7 @@
 
 #include <qmp/bspline/deviation.h>
 #include <qmp/bspline/fit_patches.h>
+#include <qmp/bspline/fit_watertight.h>
 #include <qmp/patch_grids.h>
 #ifdef QMP_WITH_OCCT
 #include <qmp/bspline/step_export.h>
@@ -32,24 +33,33 @@ namespace qmp_cli {
 const char* const fit_usage =
     R"(
 qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--surfaces S.json]
-        [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--quiet]
-  Partitions INPUT as `qmp partition` does, fits a uniform bicubic B-spline surface through the
-  grid of every patch (two-stage curve blending, free-end condition; paper section 5), samples
-  each surface K x K times per quad and measures the distance to INPUT. Prints the deviation;
-  writes only the files asked for (schemas in doc/bspline.md):
+        [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--surface watertight|uniform]
+        [--feature-angle RADIANS] [--quiet]
+  Partitions INPUT as `qmp partition` does and fits one bicubic B-spline surface through the
+  grid of every patch. Watertight (the default): one cubic curve per boundary chain between
+  junctions, shared exactly by the surfaces on both sides (T-junctions included), tangent planes
+  shared at the vertices of smooth boundaries, feature curves left sharp. Uniform: the paper's
+  surfaces (section 5), each fitted alone, meeting only at grid points. Samples each surface K x K
+  times per quad and measures the distance to INPUT, and samples every boundary to measure the
+  gaps and normal jumps across it. Prints both; writes only the files asked for (doc/bspline.md):
+    --surface KIND       watertight (default) or uniform
+    --feature-angle A    watertight: a boundary chain is a feature curve, left sharp, where the
+                         dihedral angle exceeds A radians on most of its edges (default 0.4)
     --samples-per-quad K  samples per quad along u and along v for the deviation (default 8)
     --report FILE        JSON: deviation (max, rms, absolute and relative to the bounding-box
                          diagonal) overall and per patch
     --surfaces FILE      JSON: degree, knot vectors and control net of every surface
     --sampled FILE       PLY: the sampled surfaces, coloured by deviation (blue 0 .. red max),
                          per-vertex property `deviation`, per-face property `patch`
-    --step FILE          the surfaces as B-spline faces in a STEP (AP214) file)"
+    --step FILE          a STEP (AP214) file: watertight, one B-rep (a closed shell and solid per
+                         closed component, an open shell per open one, edges shared); uniform,
+                         one separate face per surface)"
 #ifndef QMP_WITH_OCCT
     R"( (not in this build:
                          it was built without OpenCASCADE))"
 #endif
     R"(
-    --iges FILE          the same in an IGES file
+    --iges FILE          the same in an IGES file (watertight: IGES 5.3 B-rep entities)
     --quiet              no summary on standard output
   Exit status as for `qmp partition`.
 )";
@@ -62,6 +72,8 @@ using qmp::bspline::Patch_surface;
 struct Fit_options {
   std::string input, report, surfaces, sampled, step, iges;
   int samples_per_quad = 8;
+  bool watertight = true;
+  double feature_angle = 0.4;
   bool quiet = false;
 };
 
@@ -84,6 +96,14 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
       o.step = value();
     } else if (a == "--iges") {
       o.iges = value();
+    } else if (a == "--surface") {
+      const std::string& kind = value();
+      if (kind != "watertight" && kind != "uniform") throw Usage_error("--surface must be watertight or uniform, not " + kind);
+      o.watertight = kind == "watertight";
+    } else if (a == "--feature-angle") {
+      o.feature_angle = parse_number(a, value());
+      if (!(o.feature_angle > 0 && o.feature_angle < 3.14159265358979323846))
+        throw Usage_error("--feature-angle must be in (0, pi) radians");
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
     } else if (a == "--quiet") {
@@ -115,8 +135,31 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
 
 Json point_json(const qmp::bspline::Point_3& p) { return Json::array({p.x(), p.y(), p.z()}); }
 
+Json continuity_json(const qmp::bspline::Continuity_report& c) {
+  return {{"samples_per_edge", c.samples_per_edge},
+          {"samples", c.samples},
+          {"chains", {{"smooth", c.smooth_chains}, {"feature", c.feature_chains}, {"border", c.border_chains}}},
+          {"max_gap", c.max_gap},
+          {"max_gap_relative", c.max_gap_relative},
+          {"max_curve_gap", c.max_curve_gap},
+          {"smooth", {{"max_normal_jump_degrees", c.max_normal_jump_smooth},
+                      {"max_normal_jump_at_vertices_degrees", c.max_normal_jump_smooth_at_vertices},
+                      {"mean_normal_jump_degrees", c.mean_normal_jump_smooth}}},
+          {"feature", {{"max_normal_jump_degrees", c.max_normal_jump_feature},
+                       {"mean_normal_jump_degrees", c.mean_normal_jump_feature}}}};
+}
+
+#ifdef QMP_WITH_OCCT
+Json brep_json(const qmp::bspline::Brep_summary& b, double ms) {
+  return {{"solids", b.solids}, {"shells", b.shells}, {"faces", b.faces}, {"edges", b.edges},
+          {"vertices", b.vertices}, {"valid", b.valid}, {"free_edges", b.free_edges},
+          {"border_chains", b.border_chains}, {"ms", ms}};
+}
+#endif
+
 Json report_json(const Fit_options& o, const Partition_options& partition, const Partition_outcome& r,
-                 const qmp::bspline::Deviation_report& d, const std::vector<std::pair<std::string, double>>& timings) {
+                 const qmp::bspline::Deviation_report& d, const qmp::bspline::Continuity_report& c,
+                 const std::vector<std::pair<std::string, double>>& timings, const Json& cad) {
   Json j;
   j["mesh"] = {{"file", o.input},
                {"vertices", num_vertices(r.mesh)},
@@ -126,11 +169,19 @@ Json report_json(const Fit_options& o, const Partition_options& partition, const
   j["partition"] = {{"patches", r.statistics.patches},
                     {"t_junctions", r.statistics.t_junctions},
                     {"cut_paths", r.statistics.cut_paths}};
-  j["fitting"] = {{"surface", "uniform bicubic B-spline, interpolating the patch grid"},
-                  {"end_condition", "free end (C_0 = C_1, C_{m+2} = C_{m+1})"},
-                  {"samples_per_quad", d.samples_per_quad},
-                  {"samples", d.samples}};
+  if (o.watertight)
+    j["fitting"] = {{"surface", "watertight: clamped bicubic B-splines sharing one cubic curve per boundary chain"},
+                    {"feature_angle", o.feature_angle},
+                    {"samples_per_quad", d.samples_per_quad},
+                    {"samples", d.samples}};
+  else
+    j["fitting"] = {{"surface", "uniform bicubic B-spline, interpolating the patch grid"},
+                    {"end_condition", "free end (C_0 = C_1, C_{m+2} = C_{m+1})"},
+                    {"samples_per_quad", d.samples_per_quad},
+                    {"samples", d.samples}};
   j["deviation"] = {{"max", d.max}, {"rms", d.rms}, {"max_relative", d.max_relative}, {"rms_relative", d.rms_relative}};
+  j["continuity"] = continuity_json(c);
+  if (!cad.empty()) j["cad"] = cad;
   Json patches = Json::array();
   for (const qmp::bspline::Patch_deviation& p : d.patches)
     patches.push_back({{"id", p.patch},
@@ -181,6 +232,54 @@ Json surfaces_json(const Fit_options& o, const std::vector<Patch_surface>& surfa
                    {"control_points", std::move(control)},
                    {"corner_vertices", std::move(corners)}});
   }
+  j["surfaces"] = std::move(all);
+  return j;
+}
+
+Json watertight_json(const Fit_options& o, const qmp::bspline::Watertight_model& model) {
+  Json j;
+  j["format"] = "qmp-bspline-watertight";
+  j["version"] = 1;
+  j["mesh"] = o.input;
+  Json chains = Json::array();
+  for (const qmp::bspline::Model_chain& c : model.chains) {
+    Json poles = Json::array();
+    for (const qmp::bspline::Point_3& p : c.curve.poles()) poles.push_back(point_json(p));
+    chains.push_back({{"vertices", c.vertices},
+                      {"left_patch", c.left_patch},
+                      {"right_patch", c.right_patch},
+                      {"feature", c.feature},
+                      {"degree", 3},
+                      {"knots", c.curve.knots()},
+                      {"control_points", std::move(poles)}});
+  }
+  Json all = Json::array();
+  for (const qmp::bspline::Model_patch& p : model.patches) {
+    Json control = Json::array();
+    for (const qmp::bspline::Point_3& q : p.surface.poles()) control.push_back(point_json(q));
+    Json sides = Json::array();
+    for (const auto& side : p.sides) {
+      Json pieces = Json::array();
+      for (const qmp::bspline::Model_side_piece& piece : side)
+        pieces.push_back({{"chain", piece.chain}, {"reversed", piece.reversed}, {"first", piece.first}});
+      sides.push_back(std::move(pieces));
+    }
+    all.push_back({{"patch", p.patch},
+                   {"rows", p.surface.spans_v()},
+                   {"cols", p.surface.spans_u()},
+                   {"degree_u", 3},
+                   {"degree_v", 3},
+                   {"rational", false},
+                   {"clamped", true},
+                   {"knots_u", p.surface.knots_u()},
+                   {"knots_v", p.surface.knots_v()},
+                   {"control_points_u", p.surface.poles_u()},
+                   {"control_points_v", p.surface.poles_v()},
+                   {"control_points", std::move(control)},
+                   {"corner_vertices", p.corners},
+                   {"sides", std::move(sides)}});
+  }
+  j["chains"] = std::move(chains);
   j["surfaces"] = std::move(all);
   return j;
 }
@@ -277,19 +376,39 @@ int run_fit(const std::vector<std::string>& args) {
   };
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; });
-  const std::vector<Patch_surface> surfaces = qmp::bspline::fit_patches(r.mesh, face_patch);
-  lap("fit");
   namespace bp = qmp::bspline::parameters;
-  const qmp::bspline::Deviation_report d = qmp::bspline::measure_deviation(
-      r.mesh, surfaces, bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty())));
+  std::vector<Patch_surface> surfaces;  // uniform
+  qmp::bspline::Watertight_model model;  // watertight; the topology only for uniform
+  if (o.watertight) {
+    model = qmp::bspline::fit_watertight(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
+  } else {
+    surfaces = qmp::bspline::fit_patches(r.mesh, face_patch);
+    model = qmp::bspline::model_topology(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
+  }
+  lap("fit");
+  const auto deviation_np = bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty()));
+  const qmp::bspline::Deviation_report d = o.watertight ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
+                                                        : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
   lap("deviation");
+  const qmp::bspline::Continuity_report c =
+      o.watertight ? qmp::bspline::measure_continuity(model, d.bbox_diagonal)
+                   : qmp::bspline::measure_continuity(
+                         model, [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return surfaces[p].surface; },
+                         d.bbox_diagonal);
+  lap("continuity");
+  const std::size_t patch_count = o.watertight ? model.patches.size() : surfaces.size();
 
   if (!o.quiet) {
     std::cout << o.input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads; method "
-              << partition.method << ": " << surfaces.size() << " patches, one bicubic B-spline surface each\n"
+              << partition.method << ": " << patch_count << " patches, one bicubic B-spline surface each ("
+              << (o.watertight ? "watertight" : "uniform, each fitted alone") << ")\n"
               << "deviation from the mesh (" << d.samples << " samples, " << d.samples_per_quad << " x "
               << d.samples_per_quad << " per quad): max " << d.max << " (" << d.max_relative
-              << " of the bounding-box diagonal), rms " << d.rms << " (" << d.rms_relative << ")\n";
+              << " of the bounding-box diagonal), rms " << d.rms << " (" << d.rms_relative << ")\n"
+              << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
+              << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
+              << "), max normal jump " << c.max_normal_jump_smooth << " deg on smooth ones (" << c.max_normal_jump_smooth_at_vertices
+              << " at vertices, mean " << c.mean_normal_jump_smooth << "), " << c.max_normal_jump_feature << " on features\n";
   }
 
   std::vector<Staged_file> staged;
@@ -300,23 +419,43 @@ int run_fit(const std::vector<std::string>& args) {
       if (!out) throw std::runtime_error("cannot write " + target);
     };
   };
-  if (!o.report.empty()) {
-    const Json j = report_json(o, partition, r, d, timings);
-    stage(staged, o.report, json_file(o.report, j));
-  }
+  Json surfaces_j;
   if (!o.surfaces.empty()) {
-    const Json j = surfaces_json(o, surfaces, qmp::extract_patch_grids(r.mesh, face_patch));
-    stage(staged, o.surfaces, json_file(o.surfaces, j));
+    surfaces_j = o.watertight ? watertight_json(o, model) : surfaces_json(o, surfaces, qmp::extract_patch_grids(r.mesh, face_patch));
+    stage(staged, o.surfaces, json_file(o.surfaces, surfaces_j));
   }
   stage(staged, o.sampled, [&](const std::string& path) {
     std::ofstream out(path, std::ios::binary);
     write_sampled_ply(out, d);
     if (!out) throw std::runtime_error("cannot write " + o.sampled);
   });
+  Json cad = Json::object();
 #ifdef QMP_WITH_OCCT
-  stage(staged, o.step, [&](const std::string& path) { qmp::bspline::write_STEP(path, surfaces); });
-  stage(staged, o.iges, [&](const std::string& path) { qmp::bspline::write_IGES(path, surfaces); });
+  auto cad_file = [&](const std::string& target, const char* key, auto write_model, auto write_surfaces) {
+    stage(staged, target, [&](const std::string& path) {
+      const auto start = std::chrono::steady_clock::now();
+      if (o.watertight) {
+        const qmp::bspline::Brep_summary b = write_model(path);
+        cad[key] = brep_json(b, ms_since(start));
+        if (!o.quiet)
+          std::cout << target << ": " << b.solids << " solids, " << b.shells << " shells, " << b.faces << " faces, "
+                    << b.edges << " edges, valid: " << (b.valid ? "yes" : "no") << ", free edges: " << b.free_edges
+                    << " (mesh border: " << b.border_chains << " chains)\n";
+      } else {
+        write_surfaces(path);
+        cad[key] = {{"faces", surfaces.size()}, {"shells", 0}, {"ms", ms_since(start)}};
+      }
+    });
+  };
+  cad_file(o.step, "step", [&](const std::string& p) { return qmp::bspline::write_STEP(p, model); },
+           [&](const std::string& p) { qmp::bspline::write_STEP(p, surfaces); });
+  cad_file(o.iges, "iges", [&](const std::string& p) { return qmp::bspline::write_IGES(p, model); },
+           [&](const std::string& p) { qmp::bspline::write_IGES(p, surfaces); });
 #endif
+  if (!o.report.empty()) {
+    const Json j = report_json(o, partition, r, d, c, timings, cad);
+    stage(staged, o.report, json_file(o.report, j));
+  }
   for (Staged_file& f : staged) f.commit();
   return 0;
 }

@@ -8,6 +8,10 @@
 #include "cli_common.h"
 
 #include <qmp/generators.h>
+#include <qmp/IO/write_layout.h>      // issue 12 hook: --layout
+#include <qmp/partition_layout.h>     // issue 12 hook: report field "layout"
+
+#include <boost/property_map/function_property_map.hpp>  // issue 12 hook
 
 #include <CGAL/Surface_mesh/IO/OFF.h>
 #include <CGAL/Surface_mesh/IO/PLY.h>
@@ -32,7 +36,8 @@ const char* const usage_head =
     R"(qmp: feature-aware partitions of quad meshes from the motorcycle graph
 
 Usage:
-  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--quiet]
+  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--layout L.obj]
+                [--quiet]
   qmp example NAME -o OUT.off
   qmp --help | --version
 
@@ -46,6 +51,9 @@ const char* const usage_tail =
     R"(    -o, --output FILE    the mesh as PLY, with per-face properties `patch` (int) and a colour
     --report FILE        a JSON report: counts, every path, timings, the patch of every face
                          (schema in doc/report.md)
+    --layout FILE        the coarse layout as OBJ: one polygon per patch through its corners and
+                         the T-junctions on its sides, in the mesh's coordinates (the report then
+                         also lists every patch's grid size and corners under "layout")
     --quiet              no summary on standard output
   Exit status: 0 on success, 1 for an unreadable or invalid input (the message names the file and
   the offending element), 2 for a bad command line, 3 if no valid partition could be made, 4 if
@@ -151,6 +159,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
 
 int run_partition(const std::vector<std::string>& args) {
   std::string input, output, report_file;
+  std::string layout_file;  // issue 12 hook
   Partition_options options;
   bool quiet = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -164,6 +173,8 @@ int run_partition(const std::vector<std::string>& args) {
       output = value();
     } else if (a == "--report") {
       report_file = value();
+    } else if (a == "--layout") {  // issue 12 hook
+      layout_file = value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -203,10 +214,26 @@ int run_partition(const std::vector<std::string>& args) {
   }
 
   std::vector<Staged_file> staged;
+  // --- issue 12 hooks: the coarse layout (qmp/partition_layout.h, qmp/IO/write_layout.h) ---------
+  qmp::Partition_layout<Mesh> layout;
+  if (!report_file.empty() || !layout_file.empty())
+    layout = qmp::compute_partition_layout(r.mesh, boost::make_function_property_map<Mesh::Face_index>(
+                                                       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; }));
+  if (!layout_file.empty()) {
+    staged.emplace_back(layout_file);
+    std::ofstream out(staged.back().temporary());
+    if (!qmp::IO::write_layout_OBJ(out, r.mesh, layout) || !out) throw std::runtime_error("cannot write " + layout_file);
+  }
+  // --- end of issue 12 hooks ----------------------------------------------------------------------
   if (!report_file.empty()) {
     staged.emplace_back(report_file);
     std::ofstream out(staged.back().temporary());
-    out << report_json(input, options, r).dump(1) << "\n";
+    Json report = report_json(input, options, r);
+    Json patches = Json::array();  // issue 12 hook: per patch its grid and corners
+    for (const qmp::Layout_patch& p : layout.patches)
+      patches.push_back({{"id", p.patch}, {"grid", {p.cols, p.rows}}, {"corners", p.corners}, {"polygon", p.polygon}});
+    report["layout"] = {{"patches", std::move(patches)}, {"chains", layout.chains.size()}};
+    out << report.dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + report_file);
   }
   if (!output.empty()) {

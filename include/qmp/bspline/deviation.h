@@ -135,8 +135,12 @@ class Mesh_distance {
 ///
 /// \returns max and RMS distance, absolute and relative to the diagonal of the mesh's bounding
 /// box, overall and per surface.
-template <typename FaceGraph, typename NamedParameters = qmp::parameters::Default_named_parameters>
-Deviation_report measure_deviation(const FaceGraph& g, const std::vector<Patch_surface>& surfaces,
+///
+/// \tparam PatchSurface `Patch_surface` or any type with the members `patch` and `surface`, a surface
+///   over [0, m] x [0, n] with `spans_u()`, `spans_v()` and `point(u, v)` (e.g. `Model_patch` of the
+///   watertight model)
+template <typename FaceGraph, typename PatchSurface, typename NamedParameters = qmp::parameters::Default_named_parameters>
+Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSurface>& surfaces,
                                    const NamedParameters& np = qmp::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
@@ -150,8 +154,8 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<Patch_s
   report.bbox_diagonal = distance.bbox_diagonal();
   report.samples_per_quad = k;
   double sum_squares = 0;
-  for (const Patch_surface& ps : surfaces) {
-    const Uniform_bicubic_surface& s = ps.surface;
+  for (const PatchSurface& ps : surfaces) {
+    const auto& s = ps.surface;
     Surface_samples samples;
     samples.patch = ps.patch;
     samples.columns = k * s.spans_u() + 1;

@@ -24,6 +24,8 @@ namespace qmp {
 namespace internal_np {
 enum samples_per_quad_t { samples_per_quad };
 enum keep_samples_t { keep_samples };
+enum feature_angle_t { feature_angle };
+enum samples_per_edge_t { samples_per_edge };
 }  // namespace internal_np
 
 namespace bspline {
@@ -42,6 +44,19 @@ Named_parameters<K, qmp::internal_np::samples_per_quad_t> samples_per_quad(const
 template <typename K>
 Named_parameters<K, qmp::internal_np::keep_samples_t> keep_samples(const K& k) {
   return Named_parameters<K, qmp::internal_np::keep_samples_t>(k);
+}
+
+/// Watertight fitting: a boundary chain lies on a feature curve (and stays sharp) when the
+/// dihedral angle exceeds this bound (radians, default 0.4, the tool's rho) on most of its edges.
+template <typename K>
+Named_parameters<K, qmp::internal_np::feature_angle_t> feature_angle(const K& k) {
+  return Named_parameters<K, qmp::internal_np::feature_angle_t>(k);
+}
+
+/// The continuity measure samples each boundary chain this many times per edge (default 8).
+template <typename K>
+Named_parameters<K, qmp::internal_np::samples_per_edge_t> samples_per_edge(const K& k) {
+  return Named_parameters<K, qmp::internal_np::samples_per_edge_t>(k);
 }
 
 /// `samples_per_quad(k)` followed by the parameters of the pack `np`.

@@ -5,7 +5,8 @@
 // OpenCASCADE is a private dependency of the component's shared library, so that neither the
 // users' code nor qmp's CMake package need its headers or its CMake configuration.
 //
-// Each surface becomes one face, bounded by the surface's natural bounds, of a compound; faces
+// Two inputs. The surfaces of `fit_patches()` (the paper's, each fitted alone): each becomes one
+// face, bounded by the surface's natural bounds, of a compound; faces
 // come in the order of `surfaces`. OpenCASCADE's `Geom_BSplineSurface` and the STEP/IGES entities
 // are written in the usual clamped form: the uniform, unclamped surface of
 // `Uniform_bicubic_surface` (knots -3 .. m+3) is restricted to its domain [0, m] x [0, n] by knot
@@ -14,10 +15,19 @@
 // (m+3) x (n+3) control-point count and the same parameters, so S(u, v) is the same point in
 // qmp and in the CAD tool (test/test_bspline.cpp reads the files back and checks it).
 // Coordinates are written unscaled, in millimetres (the mesh's units are unknown).
+//
+// The watertight model of `fit_watertight()`: what a CAD user imports, one B-rep whose faces share
+// their edges (see `write_STEP(file, model)` below). Faces are the patches' surfaces, with the
+// patch boundary as outer wire and a pcurve per edge (a straight line in the face's (u, v):
+// the chains lie on iso-parameter lines). The edge's 3D curve is the chain curve, and the face's
+// surface along that line is the same curve (same knots, control points equal up to rounding), so
+// the edge tolerance stays at OpenCASCADE's confusion tolerance (1e-7) or 1e-10 of the model's
+// size if larger; no sewing, no ShapeFix: nothing is approximate that needs repairing.
 #ifndef QMP_BSPLINE_STEP_EXPORT_H
 #define QMP_BSPLINE_STEP_EXPORT_H
 
 #include <qmp/bspline/Uniform_bicubic_surface.h>
+#include <qmp/bspline/Watertight_model.h>
 
 #include <string>
 #include <vector>
@@ -33,6 +43,27 @@ void write_STEP(const std::string& file, const std::vector<Patch_surface>& surfa
 /// 144) to the IGES file `file`.
 /// \throws std::runtime_error if OpenCASCADE cannot build or write them.
 void write_IGES(const std::string& file, const std::vector<Patch_surface>& surfaces);
+
+/// What the B-rep of a watertight model is made of, as written.
+struct Brep_summary {
+  std::size_t solids = 0, shells = 0, faces = 0, edges = 0, vertices = 0;
+  bool valid = false;           ///< `BRepCheck_Analyzer` finds the shape valid
+  std::size_t free_edges = 0;   ///< edges of one face only (`ShapeAnalysis_FreeBounds`)
+  std::size_t border_chains = 0;  ///< the model's chains on the mesh border: the expected free edges
+};
+
+/// Writes the watertight model `model` (fit_watertight.h) as one B-rep to the STEP file `file`
+/// (AP214): one shell per connected component of patches, made of one face per patch (its
+/// B-spline surface, trimmed by its boundary chains) whose edges are the chains' B-spline curves,
+/// each edge and vertex shared by the faces it bounds (built with OpenCASCADE's topology, not
+/// sewn); a component without border becomes a closed shell and a solid, oriented outwards.
+/// \returns the shape's summary (validity and free edges checked before writing).
+/// \throws std::runtime_error if OpenCASCADE cannot build, check or write it.
+Brep_summary write_STEP(const std::string& file, const Watertight_model& model);
+
+/// The same B-rep written to the IGES file `file` as IGES 5.3 B-rep solids and shells (entities
+/// 186, 514, 510, 508, 504, 502).
+Brep_summary write_IGES(const std::string& file, const Watertight_model& model);
 
 }  // namespace bspline
 }  // namespace qmp
