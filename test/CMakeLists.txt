@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 # One test executable: every test file is a heavy CGAL translation unit, and each costs ~30 s.
 file(GLOB QMP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(NOT TARGET qmp::bspline)
-  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline")
+  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline|test_cad_")
 endif()
 add_executable(qmp_tests ${QMP_TEST_SOURCES})
 target_link_libraries(qmp_tests PRIVATE qmp::qmp GTest::gtest GTest::gtest_main)

@@ -142,7 +142,9 @@ Json continuity_json(const qmp::bspline::Continuity_report& c) {
           {"max_gap", c.max_gap},
           {"max_gap_relative", c.max_gap_relative},
           {"max_curve_gap", c.max_curve_gap},
+          {"worst_smooth", {{"chain", c.worst_smooth_chain}, {"parameter", c.worst_smooth_parameter}}},
           {"smooth", {{"max_normal_jump_degrees", c.max_normal_jump_smooth},
+                      {"max_normal_jump_away_from_feature_corners_degrees", c.max_normal_jump_smooth_interior},
                       {"max_normal_jump_at_vertices_degrees", c.max_normal_jump_smooth_at_vertices},
                       {"mean_normal_jump_degrees", c.mean_normal_jump_smooth}}},
           {"feature", {{"max_normal_jump_degrees", c.max_normal_jump_feature},
@@ -407,8 +409,10 @@ int run_fit(const std::vector<std::string>& args) {
               << " of the bounding-box diagonal), rms " << d.rms << " (" << d.rms_relative << ")\n"
               << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
               << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
-              << "), max normal jump " << c.max_normal_jump_smooth << " deg on smooth ones (" << c.max_normal_jump_smooth_at_vertices
-              << " at vertices, mean " << c.mean_normal_jump_smooth << "), " << c.max_normal_jump_feature << " on features\n";
+              << "), max normal jump on smooth ones " << c.max_normal_jump_smooth << " deg (away from feature corners "
+              << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices << ", mean "
+              << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature << " (mean "
+              << c.mean_normal_jump_feature << ")\n";
   }
 
   std::vector<Staged_file> staged;

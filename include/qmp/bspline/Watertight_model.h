@@ -19,6 +19,9 @@ struct Model_chain {
   std::vector<std::size_t> vertices;          ///< mesh vertex indices; front and back are junctions
   long long left_patch = -1, right_patch = -1;  ///< -1: mesh border
   bool feature = false;  ///< on a feature curve (sharp): no tangent continuity is sought across it
+  /// By chain vertex: whether both surfaces were given one tangent plane there (a vertex where the
+  /// mesh is smooth, on a smooth chain, not on the border): G1 holds exactly at those vertices.
+  std::vector<char> tangent_plane;
   Bspline_curve curve;
   bool on_border() const { return left_patch < 0 || right_patch < 0; }
 };

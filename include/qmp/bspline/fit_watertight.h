@@ -59,6 +59,7 @@ namespace internal {
 struct Watertight_frame {
   std::vector<Point_3> points, normals;
   std::vector<Point_3> plane;  // unit normal of the prescribed tangent plane, or zero
+  std::vector<char> smooth;    // no sharp edge at the vertex, and not on the border
 };
 
 // Points, area-weighted vertex normals and the chains' feature flags; the model's topology.
@@ -90,6 +91,18 @@ Watertight_model model_topology(const FaceGraph& g, const Partition_layout<FaceG
   for (Point_3& n : frame.normals)
     if (n.norm() > 0) n.normalize();
   const double cos_bound = std::cos(feature_angle);
+  frame.smooth.assign(nv, 1);
+  for (auto e : edges(g)) {
+    const auto h = halfedge(e, g);
+    const std::size_t a = get(vim, source(h, g)), b = get(vim, target(h, g));
+    if (CGAL::is_border(e, g)) {
+      frame.smooth[a] = frame.smooth[b] = 0;
+      continue;
+    }
+    const Point_3& n1 = face_normal[get(fim, face(h, g))];
+    const Point_3& n2 = face_normal[get(fim, face(opposite(h, g), g))];
+    if (n1.dot(n2) < cos_bound * n1.norm() * n2.norm()) frame.smooth[a] = frame.smooth[b] = 0;
+  }
 
   Watertight_model model;
   for (const Layout_chain& c : layout.chains) {
@@ -201,6 +214,9 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
   // One tangent plane at each junction inside the mesh where only smooth chains meet.
   {
     struct End { std::size_t chain; bool last; };
+    std::map<std::size_t, std::vector<std::pair<std::size_t, int>>> corners_at;  // (patch, corner)
+    for (std::size_t p = 0; p < model.patches.size(); ++p)
+      for (int k = 0; k < 4; ++k) corners_at[model.patches[p].corners[k]].push_back({p, k});
     std::map<std::size_t, std::vector<End>> ends;
     for (std::size_t c = 0; c < nc; ++c) {
       ends[model.chains[c].vertices.front()].push_back({c, false});
@@ -208,7 +224,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     }
     for (const auto& entry : ends) {
       const std::size_t v = entry.first;
-      bool smooth = !CGAL::is_border(vertex_of[v], g);
+      bool smooth = frame.smooth[v] != 0;
       for (const End& e : entry.second) smooth = smooth && !model.chains[e.chain].feature && !model.chains[e.chain].on_border();
       if (!smooth) continue;
       std::vector<Point_3> lines;
@@ -216,6 +232,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
         if (e.last ? straight1[e.chain] : straight0[e.chain]) lines.push_back((e.last ? d1 : d0)[e.chain]);
       Point_3 normal = frame.normals[v];
       if (!lines.empty() && lines[0].norm() > 0) normal = internal::project_out(normal, lines[0].normalized());
+      if (normal.norm() < 0.5) continue;  // the line leaves the mesh's tangent plane by over 60 degrees
       for (std::size_t i = 1; i < lines.size(); ++i) {
         const Point_3 cross = lines[0].cross(lines[i]);
         if (cross.norm() > 1e-3 * lines[0].norm() * lines[i].norm()) {
@@ -225,11 +242,33 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       }
       if (!(normal.norm() > 0)) continue;
       normal.normalize();
-      frame.plane[v] = normal;
+      std::vector<Point_3> saved;
       for (const End& e : entry.second) {
         Point_3& d = (e.last ? d1 : d0)[e.chain];
+        saved.push_back(d);
         d = internal::project_out(d, normal);
       }
+      // Every patch with a corner here must keep a proper corner: its u and v side tangents in
+      // the mesh's orientation, not (nearly) parallel. Otherwise keep the tangents as they were.
+      bool proper = true;
+      for (const auto& corner : corners_at[v]) {
+        const Model_patch& mp = model.patches[corner.first];
+        auto start = [&](int s) { const Model_side_piece& p = mp.sides[s].front(); return p.reversed ? Point_3(-d1[p.chain]) : d0[p.chain]; };
+        auto end = [&](int s) { const Model_side_piece& p = mp.sides[s].back(); return p.reversed ? Point_3(-d0[p.chain]) : d1[p.chain]; };
+        Point_3 tu, tv;
+        switch (corner.second) {
+          case 0: tu = start(0), tv = start(3); break;
+          case 1: tu = end(0), tv = start(1); break;
+          case 2: tu = end(2), tv = end(1); break;
+          default: tu = start(2), tv = end(3); break;
+        }
+        if (!(tu.cross(tv).dot(normal) > 0.1 * tu.norm() * tv.norm())) proper = false;
+      }
+      if (!proper) {
+        for (std::size_t i = 0; i < entry.second.size(); ++i) (entry.second[i].last ? d1 : d0)[entry.second[i].chain] = saved[i];
+        continue;
+      }
+      frame.plane[v] = normal;
     }
   }
   // 3. The chain curves; the tangent planes at the inner vertices of smooth chains.
@@ -241,12 +280,45 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     if (mc.feature || mc.on_border()) continue;
     for (std::size_t k = 1; k + 1 < mc.vertices.size(); ++k) {
       const std::size_t v = mc.vertices[k];
+      if (!frame.smooth[v]) continue;
       const Point_3 t = mc.curve.evaluate(static_cast<double>(k), 1);
       Point_3 n = frame.normals[v];
       if (t.norm() > 0) n = internal::project_out(n, t.normalized());
-      if (n.norm() > 0) frame.plane[v] = n.normalized();
+      if (n.norm() >= 0.5) frame.plane[v] = n.normalized();  // else the curve leaves the tangent plane
     }
   }
+  // No prescribed plane where it would fold a patch: at a side vertex, the patch's cross tangent
+  // (pointing into the patch) must keep pointing into it, n x t with t along the side
+  // counter-clockwise, once projected. Decided per vertex, for the patches on both sides.
+  for (const Patch_grid<FaceGraph>& grid : layout.grids) {
+    const int m = grid.cols, n = grid.rows;
+    for (int side = 0; side < 4; ++side) {
+      const int length = side % 2 == 0 ? m : n, far = side % 2 == 0 ? n : m;
+      auto q = [&](int t, int k) -> const Point_3& {  // k-th grid point inward from side vertex t
+        switch (side) {
+          case 0: return P[get(vim, grid.vertex(t, k))];
+          case 1: return P[get(vim, grid.vertex(m - k, t))];
+          case 2: return P[get(vim, grid.vertex(t, n - k))];
+          default: return P[get(vim, grid.vertex(k, t))];
+        }
+      };
+      const double ccw = side < 2 ? 1.0 : -1.0;
+      for (int t = 1; t < length; ++t) {
+        const std::size_t v = get(vim, side == 0 ? grid.vertex(t, 0) : side == 1 ? grid.vertex(m, t)
+                                                 : side == 2 ? grid.vertex(t, n) : grid.vertex(0, t));
+        const Point_3 plane = frame.plane[v];
+        if (plane.squaredNorm() == 0) continue;
+        const Point_3 inward = far >= 2 ? Point_3(0.5 * (-3 * q(t, 0) + 4 * q(t, 1) - q(t, 2))) : Point_3(q(t, 1) - q(t, 0));
+        const Point_3 along = ccw * (q(t + 1, 0) - q(t - 1, 0));
+        const Point_3 w = plane.cross(along);
+        const Point_3 projected = internal::project_out(inward, plane);
+        if (!(projected.dot(w) > 0.1 * projected.norm() * w.norm())) frame.plane[v] = Point_3::Zero();
+      }
+    }
+  }
+
+  for (Model_chain& mc : model.chains)
+    for (std::size_t v : mc.vertices) mc.tangent_plane.push_back(frame.plane[v].squaredNorm() > 0 ? 1 : 0);
 
   // 4. The surfaces.
   for (std::size_t pi = 0; pi < model.patches.size(); ++pi) {
@@ -398,9 +470,17 @@ struct Continuity_report {
   double max_gap = 0, max_gap_relative = 0;  ///< between the two surfaces along each inner chain
   double max_curve_gap = 0;                  ///< between the chain curves and the surfaces (absolute)
   /// Angles between the two surfaces' normals (degrees), on chains that are smooth in the mesh and
-  /// on feature chains; max over all samples, and the max at the mesh vertices only.
-  double max_normal_jump_smooth = 0, mean_normal_jump_smooth = 0, max_normal_jump_smooth_at_vertices = 0;
+  /// on feature chains. On smooth chains: the max over all samples; over the samples away from
+  /// junctions where the mesh is not smooth (the end edges of a chain that ends on a feature curve
+  /// or the border are left out: there the surfaces' tangent planes follow the feature); and at
+  /// the vertices with a prescribed tangent plane (`Model_chain::tangent_plane`; for surfaces
+  /// without that information, at every vertex).
+  double max_normal_jump_smooth = 0, mean_normal_jump_smooth = 0, max_normal_jump_smooth_interior = 0,
+         max_normal_jump_smooth_at_vertices = 0;
   double max_normal_jump_feature = 0, mean_normal_jump_feature = 0;
+  /// Where the largest smooth-chain jump is: the chain (index into `model.chains`) and parameter.
+  std::size_t worst_smooth_chain = 0;
+  double worst_smooth_parameter = 0;
   std::size_t smooth_chains = 0, feature_chains = 0, border_chains = 0;
   std::size_t samples = 0;
   int samples_per_edge = 0;
@@ -460,8 +540,17 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
         sum_feature += angle;
         ++count_feature;
       } else {
-        r.max_normal_jump_smooth = std::max(r.max_normal_jump_smooth, angle);
-        if (k % samples_per_edge == 0) r.max_normal_jump_smooth_at_vertices = std::max(r.max_normal_jump_smooth_at_vertices, angle);
+        if (angle > r.max_normal_jump_smooth) {
+          r.max_normal_jump_smooth = angle;
+          r.worst_smooth_chain = c;
+          r.worst_smooth_parameter = t;
+        }
+        const std::size_t last = mc.vertices.size() - 1;
+        const bool planes = mc.tangent_plane.size() == mc.vertices.size();
+        if (k % samples_per_edge == 0 && (!planes || mc.tangent_plane[k / samples_per_edge]))
+          r.max_normal_jump_smooth_at_vertices = std::max(r.max_normal_jump_smooth_at_vertices, angle);
+        const bool near_corner = planes && ((t < 1 && !mc.tangent_plane[0]) || (t > last - 1 && !mc.tangent_plane[last]));
+        if (!near_corner) r.max_normal_jump_smooth_interior = std::max(r.max_normal_jump_smooth_interior, angle);
         sum_smooth += angle;
         ++count_smooth;
       }

@@ -1,0 +1,396 @@
+// Tests of the coarse layout (qmp/partition_layout.h, qmp/IO/write_layout.h), the watertight fitting
+// (qmp/bspline/fit_watertight.h) and, with OpenCASCADE, the B-rep it is exported as: read back from
+// the STEP and IGES files with OpenCASCADE, checked valid and without free edges but the border.
+#include "test_support.h"
+
+#include <qmp/IO/read_quad_mesh.h>
+#include <qmp/IO/write_layout.h>
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/bspline/fit_patches.h>
+#include <qmp/bspline/fit_watertight.h>
+#include <qmp/generators.h>
+#include <qmp/partition_layout.h>
+#include <qmp/speed_control.h>
+
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+
+#include <boost/property_map/property_map.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#ifdef QMP_WITH_OCCT
+#include <qmp/bspline/step_export.h>
+
+#include <BRepCheck_Analyzer.hxx>
+#include <IGESControl_Reader.hxx>
+#include <STEPControl_Reader.hxx>
+#include <ShapeAnalysis_FreeBounds.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Shape.hxx>
+#endif
+
+#include <unistd.h>
+
+using namespace qmp_test;
+using qmp::bspline::Point_3;
+namespace fs = std::filesystem;
+
+namespace {
+
+double diagonal(const Mesh& m) {
+  const CGAL::Bbox_3 b = CGAL::Polygon_mesh_processing::bbox(m);
+  return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) + CGAL::square(b.zmax() - b.zmin()));
+}
+
+Point_3 at(const Mesh& m, std::size_t v) {
+  const Point& p = m.point(Mesh::Vertex_index(static_cast<Mesh::size_type>(v)));
+  return Point_3(p.x(), p.y(), p.z());
+}
+
+// fc with flat path removal (the method of the issue), or the plain motorcycle graph.
+std::vector<int> partition(const Mesh& m, bool fc) {
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  if (fc) {
+    mg.add_feature_curves();
+    mg.trace(qmp::Dihedral_speed());
+    mg.cut_non_disk_regions();
+    mg.flip_paths();
+    mg.remove_flat_paths();
+  } else {
+    mg.trace();
+    mg.cut_non_disk_regions();
+  }
+  std::vector<int> labels;
+  mg.patch_labels(labels);
+  return labels;
+}
+
+auto patch_map(const Mesh& m, const std::vector<int>& labels) {
+  return boost::make_iterator_property_map(labels.begin(), get(CGAL::face_index, m));
+}
+
+// Every boundary edge in exactly one chain, chains between junctions, sides covering the grids.
+void check_layout(const Mesh& m, const std::vector<int>& labels, const qmp::Partition_layout<Mesh>& layout) {
+  std::set<std::pair<std::size_t, std::size_t>> boundary, chained;
+  for (Mesh::Edge_index e : edges(m)) {
+    const auto h = halfedge(e, m);
+    const bool border = is_border(e, m);
+    if (border || labels[face(h, m)] != labels[face(opposite(h, m), m)])
+      boundary.insert(std::minmax<std::size_t>(source(h, m), target(h, m)));
+  }
+  for (const qmp::Layout_chain& c : layout.chains) {
+    ASSERT_GE(c.vertices.size(), 2u);
+    EXPECT_TRUE(layout.is_junction[c.vertices.front()] && layout.is_junction[c.vertices.back()]);
+    for (std::size_t k = 1; k + 1 < c.vertices.size(); ++k) EXPECT_FALSE(layout.is_junction[c.vertices[k]]);
+    for (std::size_t k = 0; k + 1 < c.vertices.size(); ++k)
+      EXPECT_TRUE(chained.insert(std::minmax(c.vertices[k], c.vertices[k + 1])).second) << "edge in two chains";
+    EXPECT_TRUE(c.left_patch >= 0 || c.right_patch >= 0);
+    EXPECT_NE(c.left_patch, c.right_patch);
+  }
+  EXPECT_EQ(chained, boundary);
+  std::set<int> ids(labels.begin(), labels.end());
+  ASSERT_EQ(layout.patches.size(), ids.size());
+  for (const qmp::Layout_patch& p : layout.patches) {
+    for (int s = 0; s < 4; ++s) {
+      int covered = 0;
+      for (const qmp::Layout_side_piece& piece : p.sides[s]) {
+        EXPECT_EQ(piece.first, covered);
+        covered += static_cast<int>(layout.chains[piece.chain].edges());
+      }
+      EXPECT_EQ(covered, s % 2 == 0 ? p.cols : p.rows);
+    }
+    ASSERT_GE(p.polygon.size(), 4u);
+    EXPECT_EQ(p.polygon[0], p.corners[0]);
+    std::size_t sides = 0;
+    for (const auto& side : p.sides) sides += side.size();
+    EXPECT_EQ(p.polygon.size(), sides);  // one polygon vertex per piece start
+    for (std::size_t c : p.corners) EXPECT_NE(std::find(p.polygon.begin(), p.polygon.end(), c), p.polygon.end());
+  }
+}
+
+// Interpolation, shared boundaries, G1 at the vertices with a prescribed tangent plane.
+qmp::bspline::Continuity_report check_watertight(const Mesh& m, const std::vector<int>& labels,
+                                                  const qmp::bspline::Watertight_model& model) {
+  const double d = diagonal(m);
+  const auto grids = qmp::extract_patch_grids(m, patch_map(m, labels));
+  EXPECT_EQ(grids.size(), model.patches.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < std::min(grids.size(), model.patches.size()); ++k) {
+    const auto& g = grids[k];
+    const auto& s = model.patches[k].surface;
+    EXPECT_EQ(s.spans_u(), g.cols);
+    EXPECT_EQ(s.spans_v(), g.rows);
+    for (int j = 0; j <= g.rows; ++j)
+      for (int i = 0; i <= g.cols; ++i) worst = std::max(worst, (s.point(i, j) - at(m, g.vertex(i, j))).norm());
+  }
+  EXPECT_LT(worst, 1e-10 * d) << "the surfaces interpolate every vertex";
+  for (const qmp::bspline::Model_chain& c : model.chains)
+    for (std::size_t k = 0; k < c.vertices.size(); ++k)
+      EXPECT_LT((c.curve.evaluate(static_cast<double>(k)) - at(m, c.vertices[k])).norm(), 1e-10 * d);
+  const qmp::bspline::Continuity_report r = qmp::bspline::measure_continuity(model, d);
+  EXPECT_LT(r.max_gap_relative, 1e-12) << "neighbouring surfaces share their boundary curves";
+  EXPECT_LT(r.max_curve_gap, 1e-12 * d) << "the boundaries are the chain curves";
+  EXPECT_LT(r.max_normal_jump_smooth_at_vertices, 1e-6) << "one tangent plane at the vertices of smooth chains";
+  EXPECT_GT(r.samples, 0u);
+  return r;
+}
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name) {
+    dir = fs::temp_directory_path() / ("qmp_test_cad_" + name + "_" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string operator()(const std::string& file) const { return (dir / file).string(); }
+};
+
+#ifdef QMP_WITH_OCCT
+struct Read_back {
+  bool valid = false;
+  std::size_t solids = 0, shells = 0, faces = 0, free_edges = 0;
+};
+
+Read_back analyse(const TopoDS_Shape& shape) {
+  Read_back r;
+  r.valid = BRepCheck_Analyzer(shape).IsValid();
+  TopTools_IndexedMapOfShape map;
+  TopExp::MapShapes(shape, TopAbs_SOLID, map);
+  r.solids = map.Extent();
+  map.Clear();
+  TopExp::MapShapes(shape, TopAbs_SHELL, map);
+  r.shells = map.Extent();
+  map.Clear();
+  TopExp::MapShapes(shape, TopAbs_FACE, map);
+  r.faces = map.Extent();
+  ShapeAnalysis_FreeBounds free(shape, Standard_False, Standard_True);
+  for (const TopoDS_Compound& c : {free.GetClosedWires(), free.GetOpenWires()}) {
+    map.Clear();
+    TopExp::MapShapes(c, TopAbs_EDGE, map);
+    r.free_edges += map.Extent();
+  }
+  return r;
+}
+
+Read_back read_step(const std::string& file) {
+  STEPControl_Reader reader;
+  if (reader.ReadFile(file.c_str()) != IFSelect_RetDone) return {};
+  reader.TransferRoots();
+  return analyse(reader.OneShape());
+}
+
+Read_back read_iges(const std::string& file) {
+  IGESControl_Reader reader;
+  if (reader.ReadFile(file.c_str()) != IFSelect_RetDone) return {};
+  reader.TransferRoots();
+  return analyse(reader.OneShape());
+}
+#endif
+
+void check_model_file_round_trip(const Mesh& m, const qmp::bspline::Watertight_model& model, bool closed,
+                                 const std::string& name, bool iges) {
+#ifdef QMP_WITH_OCCT
+  std::size_t border = 0;
+  for (const auto& c : model.chains) border += c.on_border() ? c.vertices.size() - 1 : 0;
+  std::size_t border_chains = 0;
+  for (const auto& c : model.chains) border_chains += c.on_border() ? 1 : 0;
+  std::size_t border_edges = 0;
+  for (Mesh::Edge_index e : edges(m)) border_edges += is_border(e, m) ? 1 : 0;
+  EXPECT_EQ(border, border_edges);
+  Scratch s(name);
+  const qmp::bspline::Brep_summary written = qmp::bspline::write_STEP(s("model.step"), model);
+  EXPECT_TRUE(written.valid);
+  EXPECT_EQ(written.free_edges, border_chains);
+  const Read_back r = read_step(s("model.step"));
+  EXPECT_TRUE(r.valid) << "BRepCheck_Analyzer on the STEP file read back";
+  EXPECT_EQ(r.faces, model.patches.size());
+  EXPECT_EQ(r.free_edges, border_chains) << "free edges only on the mesh border";
+  if (closed) {
+    EXPECT_EQ(r.free_edges, 0u);
+    EXPECT_GE(r.solids, 1u);
+    EXPECT_EQ(r.solids, r.shells);
+  } else {
+    EXPECT_GT(r.free_edges, 0u);
+  }
+  if (iges) {
+    const qmp::bspline::Brep_summary wi = qmp::bspline::write_IGES(s("model.igs"), model);
+    EXPECT_TRUE(wi.valid);
+    const Read_back ri = read_iges(s("model.igs"));
+    EXPECT_TRUE(ri.valid) << "BRepCheck_Analyzer on the IGES file read back";
+    EXPECT_EQ(ri.faces, model.patches.size());
+    EXPECT_EQ(ri.free_edges, border_chains);
+  }
+#else
+  (void)m, (void)model, (void)closed, (void)name, (void)iges;
+#endif
+}
+
+}  // namespace
+
+TEST(CadCurves, CompleteSplineInterpolatesWithEndTangents) {
+  std::vector<Point_3> pts = {Point_3(0, 0, 0), Point_3(1, 0.5, 0), Point_3(2, 0, 1), Point_3(3, 1, 1)};
+  const Point_3 d0(1, 1, 0), d1(1, 0, -1);
+  const qmp::bspline::Bspline_curve c = qmp::bspline::interpolate_curve(pts, d0, d1);
+  EXPECT_EQ(c.poles().size(), 6u);
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_LT((c.evaluate(static_cast<double>(i)) - pts[i]).norm(), 1e-13);
+  EXPECT_LT((c.evaluate(0, 1) - d0).norm(), 1e-12);
+  EXPECT_LT((c.evaluate(3, 1, true) - d1).norm(), 1e-12);
+  // C2 at the inner knots: the second derivative from both sides.
+  EXPECT_LT((c.evaluate(1, 2, true) - c.evaluate(1, 2, false)).norm(), 1e-11);
+  // Two points: the cubic Hermite segment.
+  const auto h = qmp::bspline::interpolate_curve({Point_3(0, 0, 0), Point_3(1, 0, 0)}, Point_3(1, 0, 0), Point_3(1, 0, 0));
+  EXPECT_LT((h.evaluate(0.5) - Point_3(0.5, 0, 0)).norm(), 1e-14);
+}
+
+TEST(CadCurves, BreakJunctionKeepsTheTwoPiecesApart) {
+  // Knots 0 0 0 0 1 2 2 2 3 3 3 3: a break at 2 with different tangents on its two sides.
+  const qmp::bspline::internal::Spline_system sys(3, {2}, {true});
+  EXPECT_EQ(sys.size(), 8);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(8, 3);
+  for (int i = 0; i <= 3; ++i) rhs.row(i) << i, (i == 2 ? 1.0 : 0.0), 0;
+  rhs.row(4) << 1, 0, 0;
+  rhs.row(5) << 1, 0, 0;
+  rhs.row(6) << 1, 1, 0;   // from the left at 2
+  rhs.row(7) << 1, -1, 0;  // from the right at 2
+  const Eigen::MatrixXd c = sys.solve(rhs);
+  std::vector<Point_3> poles;
+  for (int r = 0; r < 8; ++r) poles.push_back(c.row(r).transpose());
+  const qmp::bspline::Bspline_curve curve(sys.knots(), poles);
+  EXPECT_LT((curve.evaluate(2, 1, true) - Point_3(1, 1, 0)).norm(), 1e-12);
+  EXPECT_LT((curve.evaluate(2, 1, false) - Point_3(1, -1, 0)).norm(), 1e-12);
+  // The piece after the break is the complete spline of its own data, computed alone.
+  const auto alone = qmp::bspline::interpolate_curve({Point_3(2, 1, 0), Point_3(3, 0, 0)}, Point_3(1, -1, 0), Point_3(1, 0, 0));
+  for (double t = 0; t <= 1; t += 0.125) EXPECT_LT((curve.evaluate(2 + t) - alone.evaluate(t)).norm(), 1e-12);
+}
+
+TEST(CadLayout, BracketLayoutAndObj) {
+  Mesh m;
+  qmp::make_bracket(m);
+  const std::vector<int> labels = partition(m, true);
+  const auto layout = qmp::compute_partition_layout(m, patch_map(m, labels));
+  check_layout(m, labels, layout);
+  std::size_t t_junctions = 0;
+  for (const auto& p : layout.patches) t_junctions += p.polygon.size() - 4;
+  EXPECT_GT(t_junctions, 0u) << "the bracket's layout has T-junctions on patch sides";
+  std::ostringstream out;
+  qmp::IO::write_layout_OBJ(out, m, layout);
+  std::istringstream in(out.str());
+  std::size_t v = 0, f = 0, corners = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) == 0) ++v;
+    if (line.rfind("f ", 0) == 0) {
+      ++f;
+      std::istringstream l(line.substr(2));
+      for (std::size_t i; l >> i;) {
+        EXPECT_GE(i, 1u);
+        EXPECT_LE(i, v);
+        ++corners;
+      }
+    }
+  }
+  EXPECT_EQ(f, layout.patches.size());
+  EXPECT_EQ(v, static_cast<std::size_t>(std::count(layout.is_junction.begin(), layout.is_junction.end(), true)));
+  EXPECT_EQ(corners, 4 * layout.patches.size() + t_junctions);
+}
+
+TEST(CadWatertight, BracketIsWatertightAndTheUniformSurfacesAreNot) {
+  Mesh m;
+  qmp::make_bracket(m);
+  const std::vector<int> labels = partition(m, true);
+  const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+  const auto r = check_watertight(m, labels, model);
+  EXPECT_GT(r.feature_chains, 0u);
+  EXPECT_GT(r.smooth_chains + r.feature_chains, 0u);
+  // The paper's surfaces, each fitted alone, on the same partition: gaps between grid points.
+  const auto uniform = qmp::bspline::fit_patches(m, patch_map(m, labels));
+  const auto topology = qmp::bspline::model_topology(m, patch_map(m, labels));
+  const auto u = qmp::bspline::measure_continuity(
+      topology, [&](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return uniform[p].surface; }, diagonal(m));
+  EXPECT_GT(u.max_gap_relative, 1e-6);
+  check_model_file_round_trip(m, model, true, "bracket", true);
+}
+
+TEST(CadWatertight, OpenCylinderKeepsItsBorderFree) {
+  Mesh m;
+  qmp::make_cylinder(m, 24, 8);
+  const std::vector<int> labels = partition(m, false);
+  const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+  check_watertight(m, labels, model);
+  check_model_file_round_trip(m, model, false, "cylinder", true);
+}
+
+class CadSharedMesh : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CadSharedMesh, WatertightModelReadsBackValid) {
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  const fs::path file = dir / GetParam();
+  Mesh m;
+  qmp::IO::read_quad_mesh(file.string(), m);
+  bool closed = true;
+  for (Mesh::Edge_index e : edges(m)) closed = closed && !is_border(e, m);
+  for (bool fc : {true, false}) {
+    SCOPED_TRACE(fc ? "fc with flat path removal" : "mcg");
+    const std::vector<int> labels = partition(m, fc);
+    const auto layout = qmp::compute_partition_layout(m, patch_map(m, labels));
+    check_layout(m, labels, layout);
+    const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+    check_watertight(m, labels, model);
+    check_model_file_round_trip(m, model, closed, fc ? "fc" : "mcg", fc);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
+                         ::testing::Values("paper/fandisk.off", "paper/rockerarm.obj", "cad/part_qf.obj", "cad/spool_qf.obj",
+                                           "cad/rotor_qf.obj", "boundary/mech_holes_qf.obj"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param.substr(0, info.param.find('.'));
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {
+  Scratch s("cli");
+  const std::string qmp = QMP_CLI;
+  ASSERT_EQ(std::system((qmp + " example bracket -o " + s("b.off") + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((qmp + " partition " + s("b.off") + " --method fc --remove-flat --layout " + s("l.obj") +
+                         " --report " + s("r.json") + " --quiet").c_str()),
+            0);
+  std::ifstream in(s("r.json"));
+  const nlohmann::json r = nlohmann::json::parse(in);
+  ASSERT_TRUE(r.contains("layout"));
+  EXPECT_EQ(r["layout"]["patches"].size(), r["patches"].get<std::size_t>());
+  for (const auto& p : r["layout"]["patches"]) {
+    EXPECT_EQ(p["grid"].size(), 2u);
+    EXPECT_GE(p["grid"][0].get<int>(), 1);
+    EXPECT_EQ(p["corners"].size(), 4u);
+  }
+  std::ifstream obj(s("l.obj"));
+  std::size_t faces = 0;
+  for (std::string line; std::getline(obj, line);) faces += line.rfind("f ", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(faces, r["patches"].get<std::size_t>());
+  // A failing run leaves no layout behind; a bad --surface is a usage error.
+  EXPECT_NE(std::system((qmp + " partition " + s("missing.off") + " --layout " + s("x.obj") + " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_FALSE(fs::exists(s("x.obj")));
+  const int status = std::system((qmp + " fit " + s("b.off") + " --surface nurbs > /dev/null 2>&1").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
+  ASSERT_EQ(std::system((qmp + " fit " + s("b.off") + " --method fc --remove-flat --report " + s("f.json") + " --quiet").c_str()), 0);
+  std::ifstream fin(s("f.json"));
+  const nlohmann::json f = nlohmann::json::parse(fin);
+  EXPECT_LT(f["continuity"]["max_gap_relative"].get<double>(), 1e-12);
+  ASSERT_EQ(std::system((qmp + " fit " + s("b.off") + " --surface uniform --report " + s("u.json") + " --quiet").c_str()), 0);
+  std::ifstream uin(s("u.json"));
+  const nlohmann::json u = nlohmann::json::parse(uin);
+  EXPECT_GT(u["continuity"]["max_gap_relative"].get<double>(), 1e-6);
+}
