@@ -354,7 +354,8 @@ TEST(BsplineDeviation, BracketIsReportedPerPatch) {
 TEST(BsplineCli, FitWritesReportSurfacesAndSamples) {
   Scratch s("cli");
   ASSERT_EQ(run(std::string(QMP_CLI) + " example bracket -o " + s("bracket.off")), 0);
-  std::string command = std::string(QMP_CLI) + " fit " + s("bracket.off") + " --samples-per-quad 3 --report " +
+  // The paper's surfaces (the default is the watertight model: test_cad_watertight.cpp).
+  std::string command = std::string(QMP_CLI) + " fit " + s("bracket.off") + " --surface uniform --samples-per-quad 3 --report " +
                         s("fit.json") + " --surfaces " + s("s.json") + " --sampled " + s("s.ply");
 #ifdef QMP_WITH_OCCT
   command += " --step " + s("out.step") + " --iges " + s("out.igs");

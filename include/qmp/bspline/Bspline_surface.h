@@ -231,8 +231,9 @@ class Spline_system {
       }
     }
     lu_.compute(a);
-    // The conditions are independent for every knot configuration used here; check anyway.
-    if (!(std::abs(lu_.determinant()) > 0))
+    // The conditions are independent for every knot configuration used here; check anyway (the
+    // reciprocal condition number, not the determinant, which under- or overflows on long curves).
+    if (!(lu_.rcond() > 1e-13))
       throw std::runtime_error("qmp::bspline: singular spline interpolation system");
   }
   int spans() const { return spans_; }
