@@ -25,8 +25,7 @@ template <typename MG>
 ::testing::AssertionResult curves_on_boundaries(const MG& mg) {
   for (const auto& c : mg.feature_curve_records())
     for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-      int h = mg.topology().out[c.vertices[k - 1]];
-      while (mg.topology().target[h] != c.vertices[k]) h = mg.topology().next_around_source(h);
+      const int h = mg.topology().halfedge(c.vertices[k - 1], c.vertices[k]);
       if (mg.tracing_state().edge_path[h >> 1] == -1)
         return ::testing::AssertionFailure() << "curve edge (" << c.vertices[k - 1] << ", " << c.vertices[k] << ") is on no path";
     }

@@ -10,6 +10,10 @@
 #include "html_view.h"  // the HTML viewer: --html, qmp view
 
 #include <qmp/generators.h>
+#include <qmp/IO/write_layout.h>    
+#include <qmp/partition_layout.h>
+
+#include <boost/property_map/function_property_map.hpp>
 
 #include <boost/math/constants/constants.hpp>
 
@@ -36,7 +40,8 @@ const char* const usage_head =
     R"(qmp: feature-aware partitions of quad meshes from the motorcycle graph
 
 Usage:
-  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--html VIEW.html] [--quiet]
+  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--html VIEW.html]
+                [--layout L.obj] [--quiet]
   qmp fit INPUT [partition options] [fit options]      (when built with the B-spline module)
   qmp view INPUT REPORT.json -o VIEW.html
   qmp example NAME -o OUT.off
@@ -55,6 +60,9 @@ const char* const usage_tail =
                          (schema in doc/report.md)
     --html FILE          a self-contained HTML page that shows the patches, paths, feature curves
                          and stages in 3D, offline (doc/viewer.md)
+    --layout FILE        the coarse layout as OBJ: one polygon per patch through its corners and
+                         the T-junctions on its sides, in the mesh's coordinates (the report then
+                         also lists every patch's grid size and corners under "layout")
     --quiet              no summary on standard output
   Exit status: 0 on success, 1 for an unreadable or invalid input (the message names the file and
   the offending element), 2 for a bad command line, 3 if no valid partition could be made, 4 if
@@ -175,7 +183,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
 }
 
 int run_partition(const std::vector<std::string>& args) {
-  std::string input, output, report_file, html_file;
+  std::string input, output, report_file, html_file, layout_file;
   Partition_options options;
   bool quiet = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -191,6 +199,8 @@ int run_partition(const std::vector<std::string>& args) {
       report_file = value();
     } else if (a == "--html") {
       html_file = value();
+    } else if (a == "--layout") {
+      layout_file = value();
     } else if (a == "--quiet") {
       quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -231,10 +241,26 @@ int run_partition(const std::vector<std::string>& args) {
   }
 
   std::vector<Staged_file> staged;
+  // --- the coarse layout (qmp/partition_layout.h, qmp/IO/write_layout.h) ---------
+  qmp::Partition_layout<Mesh> layout;
+  if (!report_file.empty() || !layout_file.empty())
+    layout = qmp::compute_partition_layout(r.mesh, boost::make_function_property_map<Mesh::Face_index>(
+                                                       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; }));
+  if (!layout_file.empty()) {
+    staged.emplace_back(layout_file);
+    std::ofstream out(staged.back().temporary());
+    if (!qmp::IO::write_layout_OBJ(out, r.mesh, layout) || !out) throw std::runtime_error("cannot write " + layout_file);
+  }
+  // --- end of the coarse layout
   if (!report_file.empty()) {
     staged.emplace_back(report_file);
     std::ofstream out(staged.back().temporary());
-    out << report_json(input, options, r).dump(1) << "\n";
+    Json report = report_json(input, options, r);
+    Json patches = Json::array();  // per patch its grid and corners
+    for (const qmp::Layout_patch& p : layout.patches)
+      patches.push_back({{"id", p.patch}, {"grid", {p.cols, p.rows}}, {"corners", p.corners}, {"polygon", p.polygon}});
+    report["layout"] = {{"patches", std::move(patches)}, {"chains", layout.chains.size()}};
+    out << report.dump(1) << "\n";
     if (!out) throw std::runtime_error("cannot write " + report_file);
   }
   if (!html_file.empty()) {  // the HTML viewer (html_view.h)

@@ -190,28 +190,18 @@ struct Grid {
   int vertex(int i, int j) const { return vertices[static_cast<std::size_t>(j) * (cols + 1) + i]; }
 };
 
-/// Builds the grid of the region made of `faces` (a region as in `analyse_region()`), starting at
-/// its corner of smallest vertex index. Returns false with a reason if the region is not an m x n
-/// grid of distinct faces and vertices with regular interior vertices.
+namespace grid_walk {
+
+inline int previous(const Quad_topology& m, int h) { return m.next[m.next[m.next[h]]]; }
+inline int opposite_side(const Quad_topology& m, int h) { return m.next[m.next[h]]; }
+
+/// Walks the rows of the region from `corner` (a halfedge whose edge and the previous one bound the
+/// region), one row after the other across the faces' top edges, recording each face's bottom
+/// halfedge; sets the grid's size. False with a reason if a row leaves the region, rows overlap or
+/// differ in length. The faces of the region hold `s.stamp` in `s.face_stamp` on entry.
 template <typename Separates>
-bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
-                  Analysis_scratch& s, Grid& grid, std::string& why) {
-  s.reset(m);
-  auto prev = [&](int h) { return m.next[m.next[m.next[h]]]; };
-  auto top = [&](int h) { return m.next[m.next[h]]; };
-  for (int f : faces) s.face_stamp[f] = s.stamp;
-  // corner: a halfedge whose edge and the previous one both bound the region
-  int corner = -1;
-  for (int f : faces) {
-    int h = m.face_halfedge[f];
-    for (int k = 0; k < 4; ++k, h = m.next[h])
-      if (separates(h) && separates(prev(h)) && (corner == -1 || m.source(h) < m.source(corner))) corner = h;
-  }
-  if (corner == -1) {
-    why = "has no corner";
-    return false;
-  }
-  grid = Grid();
+bool walk_rows(const Quad_topology& m, std::size_t faces, const Separates& separates, Analysis_scratch& s, int corner,
+               Grid& grid, std::string& why) {
   int row_start = corner;
   for (int j = 0;; ++j) {
     int h = row_start, i = 0;
@@ -224,7 +214,7 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
       s.face_stamp[f] = s.stamp - 1;  // visited (stamps only grow, so this is never current)
       grid.bottom.push_back(h);
       ++i;
-      if (grid.bottom.size() > faces.size()) {
+      if (grid.bottom.size() > faces) {
         why = "is not a grid: its rows overlap";
         return false;
       }
@@ -240,26 +230,26 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
       why = out.str();
       return false;
     }
-    const int up = top(row_start);
+    const int up = opposite_side(m, row_start);
     if (separates(up)) {
       grid.rows = j + 1;
-      break;
+      return true;
     }
     row_start = up ^ 1;
   }
-  if (grid.bottom.size() != faces.size()) {
-    std::ostringstream out;
-    out << "is not a grid: its " << grid.cols << " x " << grid.rows << " grid covers " << grid.bottom.size()
-        << " of its " << faces.size() << " faces";
-    why = out.str();
-    return false;
-  }
+}
+
+/// Whether every face of the walked grid has the neighbours its position says: region boundary
+/// exactly on the grid's border, and each row on top of the one before.
+template <typename Separates>
+bool has_consistent_neighbours(const Quad_topology& m, const Separates& separates, const Grid& grid, std::string& why) {
   const int M = grid.cols, N = grid.rows;
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < M; ++i) {
       const int h = grid.face_bottom(i, j);
-      if (separates(h) != (j == 0) || separates(top(h)) != (j == N - 1) || separates(prev(h)) != (i == 0) ||
-          separates(m.next[h]) != (i == M - 1) || (j > 0 && h != (top(grid.face_bottom(i, j - 1)) ^ 1))) {
+      if (separates(h) != (j == 0) || separates(opposite_side(m, h)) != (j == N - 1) ||
+          separates(previous(m, h)) != (i == 0) || separates(m.next[h]) != (i == M - 1) ||
+          (j > 0 && h != (opposite_side(m, grid.face_bottom(i, j - 1)) ^ 1))) {
         std::ostringstream out;
         out << "is not a grid: face " << m.face[h] << " at (" << i << ", " << j << ") of the " << M << " x " << N
             << " grid has inconsistent neighbours";
@@ -267,6 +257,13 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
         return false;
       }
     }
+  return true;
+}
+
+/// Fills the grid's vertices from its faces; false with a reason if a vertex appears twice (the
+/// region touches itself) or an inner vertex is extraordinary.
+inline bool collect_vertices(const Quad_topology& m, Analysis_scratch& s, Grid& grid, std::string& why) {
+  const int M = grid.cols, N = grid.rows;
   grid.vertices.assign(static_cast<std::size_t>(M + 1) * (N + 1), -1);
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < M; ++i) {
@@ -274,8 +271,8 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
       grid.vertices[static_cast<std::size_t>(j) * (M + 1) + i] = m.source(h);
       if (i == M - 1) grid.vertices[static_cast<std::size_t>(j) * (M + 1) + M] = m.target[h];
       if (j == N - 1) {
-        grid.vertices[static_cast<std::size_t>(N) * (M + 1) + i] = m.target[top(h)];
-        if (i == M - 1) grid.vertices[static_cast<std::size_t>(N) * (M + 1) + M] = m.source(top(h));
+        grid.vertices[static_cast<std::size_t>(N) * (M + 1) + i] = m.target[opposite_side(m, h)];
+        if (i == M - 1) grid.vertices[static_cast<std::size_t>(N) * (M + 1) + M] = m.source(opposite_side(m, h));
       }
     }
   for (int j = 0; j <= N; ++j)
@@ -296,6 +293,40 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
       }
     }
   return true;
+}
+
+}  // namespace grid_walk
+
+/// Builds the grid of the region made of `faces` (a region as in `analyse_region()`), starting at
+/// its corner of smallest vertex index. Returns false with a reason if the region is not an m x n
+/// grid of distinct faces and vertices with regular interior vertices.
+template <typename Separates>
+bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
+                  Analysis_scratch& s, Grid& grid, std::string& why) {
+  s.reset(m);
+  for (int f : faces) s.face_stamp[f] = s.stamp;
+  // corner: a halfedge whose edge and the previous one both bound the region
+  int corner = -1;
+  for (int f : faces) {
+    int h = m.face_halfedge[f];
+    for (int k = 0; k < 4; ++k, h = m.next[h])
+      if (separates(h) && separates(grid_walk::previous(m, h)) && (corner == -1 || m.source(h) < m.source(corner)))
+        corner = h;
+  }
+  if (corner == -1) {
+    why = "has no corner";
+    return false;
+  }
+  grid = Grid();
+  if (!grid_walk::walk_rows(m, faces.size(), separates, s, corner, grid, why)) return false;
+  if (grid.bottom.size() != faces.size()) {
+    std::ostringstream out;
+    out << "is not a grid: its " << grid.cols << " x " << grid.rows << " grid covers " << grid.bottom.size()
+        << " of its " << faces.size() << " faces";
+    why = out.str();
+    return false;
+  }
+  return grid_walk::has_consistent_neighbours(m, separates, grid, why) && grid_walk::collect_vertices(m, s, grid, why);
 }
 
 /// Labels the faces of `m` into regions: maximal sets of faces connected across edges that do not
