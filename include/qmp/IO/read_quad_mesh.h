@@ -157,8 +157,11 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
     throw file_error(file, line_number, "expected the vertex and face counts, found '" + line + "'");
   points.clear();
   polygons.clear();
-  points.reserve(static_cast<std::size_t>(nv));
-  polygons.reserve(static_cast<std::size_t>(nf));
+  // The counts are not trusted with memory: a 20-byte file may announce 10^12 vertices, and must
+  // get "the file ends after ..." rather than an allocation failure.
+  const long long reserve_limit = 1 << 20;
+  points.reserve(static_cast<std::size_t>(std::min(nv, reserve_limit)));
+  polygons.reserve(static_cast<std::size_t>(std::min(nf, reserve_limit)));
   for (long long i = 0; i < nv; ++i) {
     if (!next_line()) {
       std::ostringstream out;
