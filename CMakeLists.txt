@@ -17,6 +17,16 @@ option(QMP_BUILD_TESTS "Build the test suite" ON)
 option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" OFF)
 option(QMP_BUILD_BSPLINE "Build the B-spline fitting module (needs Eigen)" ON)
 
+# --- sanitizers and fuzzing (CMakePresets.json: presets asan and fuzz) ---------
+# QMP_SANITIZE: a -fsanitize= list for every target of qmp (e.g. address,undefined), errors fatal.
+set(QMP_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+option(QMP_BUILD_FUZZERS "Build the libFuzzer target test/fuzz (clang only)" OFF)
+if(QMP_SANITIZE)
+  add_compile_options(-fsanitize=${QMP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${QMP_SANITIZE})
+  add_compile_definitions(QMP_SANITIZED=1)  # the tests run fewer random cases
+endif()
+
 # Warnings of qmp's own targets (not of users' code: the library is header-only).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra)
@@ -71,4 +81,8 @@ endif()
 
 if(QMP_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
+endif()
+
+if(QMP_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
 endif()
