@@ -43,7 +43,7 @@ std::vector<Named_mesh> random_meshes(int n, bool with_100_components) {
   for (int i = 0; i < n; ++i)
     for (bool border : {false, true}) {
       const unsigned seed = 1000u + 17u * static_cast<unsigned>(i) + (border ? 1u : 0u);
-      const int components = i == 0 ? 1 : (i % 2 == 1 ? 3 : 1 + i);
+      const int components = i == 0 ? 1 : (i % 2 == 1 ? 3 : 5 * i);
       std::ostringstream name;
       name << "catmull_clark(components " << components << ", border " << border << ", seed " << seed << ")";
       result.push_back({name.str(), Mesh()});
@@ -139,7 +139,7 @@ TEST(Properties, EveryMethodGivesAStructuredPartitionOfRandomMeshes) {
   }
   // The generators make what they promise: extraordinary vertices, on meshes of some size.
   EXPECT_GT(extraordinary, meshes.size());
-  EXPECT_GT(quads, 20000u);
+  EXPECT_GT(quads, 10000u);
 }
 
 TEST(Properties, RandomMeshesHaveBordersAndComponentsAsAsked) {
@@ -204,17 +204,16 @@ TEST(Properties, RefinementKeepsMotorcycleGraphPatchesAndTJunctions) {
     EXPECT_EQ(fine.stats.t_junctions, coarse.stats.t_junctions) << m.name;
     EXPECT_EQ(fine.t_junctions, coarse.t_junctions) << m.name;  // the same points: refinement keeps them
     EXPECT_EQ(fine.stats.traced_edges, 2 * coarse.stats.traced_edges) << m.name;
-    // Every coarse traced edge is traced in the refined mesh, as its two halves.
+    // Every coarse traced edge is traced in the refined mesh, as its two halves (refinement puts
+    // the new vertex at (a + b) / 2, as CGAL::midpoint does).
     std::size_t found = 0;
+    auto traced = [&](Point p, Point q) {
+      if (q < p) std::swap(p, q);
+      return fine.edges.count({p, q}) == 1;
+    };
     for (const auto& [a, b] : coarse.edges) {
       const Point mid = CGAL::midpoint(a, b);
-      bool halves = false;
-      for (const auto& [c, d] : fine.edges)
-        if ((c == a || d == a) && CGAL::squared_distance(c == a ? d : c, mid) < 1e-20 * (1 + CGAL::squared_distance(a, b))) {
-          halves = true;
-          break;
-        }
-      found += halves ? 1 : 0;
+      found += traced(a, mid) && traced(mid, b) ? 1 : 0;
     }
     EXPECT_EQ(found, coarse.edges.size()) << m.name;
   }

@@ -264,6 +264,27 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
   if (points.empty() && polygons.empty()) throw file_error(file, 0, "the file holds no vertex and no face");
 }
 
+// CGAL's PLY reader (CGAL 5.5) adds each "property" to the last "element" without checking that
+// there is one: a header with a property before any element made it call back() on an empty
+// vector. The header is checked here first, and the stream rewound.
+inline void check_ply_header(std::istream& in, const std::string& file) {
+  std::string line;
+  std::size_t line_number = 0;
+  bool element = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "element") element = true;
+    if (keyword == "property" && !element)
+      throw file_error(file, line_number, "PLY header: a property before any element");
+    if (keyword == "end_header") break;
+  }
+  in.clear();
+  in.seekg(0);
+}
+
 inline std::string lowercase_extension(const std::string& file) {
   const std::size_t dot = file.find_last_of('.');
   if (dot == std::string::npos || file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/'))
@@ -293,6 +314,7 @@ void read_polygon_soup(const std::string& file, std::vector<Point>& points,
   } else {
     points.clear();
     polygons.clear();
+    internal::check_ply_header(in, file);
     if (!CGAL::IO::read_PLY(in, points, polygons))
       throw internal::file_error(file, 0, "cannot parse the file as PLY");
   }
