@@ -264,21 +264,32 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
   if (points.empty() && polygons.empty()) throw file_error(file, 0, "the file holds no vertex and no face");
 }
 
-// CGAL's PLY reader (CGAL 5.5) adds each "property" to the last "element" without checking that
-// there is one: a header with a property before any element made it call back() on an empty
-// vector. The header is checked here first, and the stream rewound.
+// CGAL's PLY reader (CGAL 5.5) trusts the header in two ways that crash on a bad file: it adds
+// each "property" to the last "element" without checking that there is one (back() on an empty
+// vector), and it reads the vertex coordinates x, y, z as float or double without checking their
+// type (a null pointer from a dynamic_cast for `property int z`). The header is checked here
+// first, and the stream rewound.
 inline void check_ply_header(std::istream& in, const std::string& file) {
   std::string line;
   std::size_t line_number = 0;
-  bool element = false;
+  std::string element;
   while (std::getline(in, line)) {
     ++line_number;
     std::istringstream words(line);
-    std::string keyword;
+    std::string keyword, type, name;
     words >> keyword;
-    if (keyword == "element") element = true;
-    if (keyword == "property" && !element)
-      throw file_error(file, line_number, "PLY header: a property before any element");
+    if (keyword == "element") {
+      words >> element;
+      if (element.empty()) element = "?";
+    }
+    if (keyword == "property") {
+      if (element.empty()) throw file_error(file, line_number, "PLY header: a property before any element");
+      words >> type >> name;
+      if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
+          type != "float32" && type != "double" && type != "float64")
+        throw file_error(file, line_number,
+                         "PLY header: vertex coordinate '" + name + "' of type '" + type + "'; qmp reads float and double");
+    }
     if (keyword == "end_header") break;
   }
   in.clear();
