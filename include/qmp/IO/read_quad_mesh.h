@@ -298,7 +298,7 @@ inline void check_ply_header(std::istream& in, const std::string& file) {
 
 inline std::string lowercase_extension(const std::string& file) {
   const std::size_t dot = file.find_last_of('.');
-  if (dot == std::string::npos || file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/'))
+  if (dot == std::string::npos || (file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/')))
     return std::string();
   std::string ext = file.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
