@@ -137,6 +137,24 @@ TEST(Properties, EveryMethodGivesAStructuredPartitionOfRandomMeshes) {
     quads += num_faces(m.mesh);
     extraordinary += run(m.mesh, methods()[0]).stats.extraordinary_vertices;
   }
+  // The checker is not vacuous on these meshes: one face moved into a neighbouring patch fails it.
+  {
+    const Mesh& m = meshes.front().mesh;
+    std::vector<int> labels = run(m, methods()[0]).labels;
+    bool moved = false;
+    for (Mesh::Halfedge_index h : m.halfedges()) {
+      if (m.is_border(h) || m.is_border(m.opposite(h))) continue;
+      const int a = labels[m.face(h)], b = labels[m.face(m.opposite(h))];
+      if (a != b) {
+        labels[m.face(h)] = b;
+        moved = true;
+        break;
+      }
+    }
+    ASSERT_TRUE(moved);
+    auto patch = boost::make_function_property_map<Mesh::Face_index>([&](Mesh::Face_index f) { return labels[f]; });
+    EXPECT_FALSE(qmp::check_structured_partition(m, patch).valid) << "a face moved to another patch";
+  }
   // The generators make what they promise: extraordinary vertices, on meshes of some size.
   EXPECT_GT(extraordinary, meshes.size());
   EXPECT_GT(quads, 10000u);
@@ -191,6 +209,11 @@ TEST(Properties, MotorcycleGraphDoesNotChangeUnderRelabellingAndCornerRotation) 
       EXPECT_TRUE(is_valid(mg, r)) << m.name << ", relabelling " << seed;
     }
   }
+  // The comparison sees a change of the graph: one more extraordinary vertex changes it.
+  Mesh a, b;
+  make_grid_with_extraordinary_vertices(a, 12, 12, 1, true, 5);
+  make_grid_with_extraordinary_vertices(b, 12, 12, 2, true, 5);
+  EXPECT_NE(mcg_shape(relabelled(a, 1), false).edges, mcg_shape(b, false).edges);
 }
 
 TEST(Properties, RefinementKeepsMotorcycleGraphPatchesAndTJunctions) {
