@@ -58,8 +58,10 @@ std::vector<Named_mesh> random_meshes(int n, bool with_100_components) {
     make_catmull_clark_mesh(one, 1, false, 4242);
     result.push_back({"100 copies of a closed Catmull-Clark mesh", Mesh()});
     make_copies(result.back().mesh, one, 100, 12.0);
+#ifndef QMP_SANITIZED  // about 4 CPU minutes under ASan + UBSan for the two
     result.push_back({"catmull_clark(components 100, border 1, seed 4343)", Mesh()});
     make_catmull_clark_mesh(result.back().mesh, 100, true, 4343);
+#endif
   }
   return result;
 }
@@ -157,7 +159,7 @@ TEST(Properties, EveryMethodGivesAStructuredPartitionOfRandomMeshes) {
   }
   // The generators make what they promise: extraordinary vertices, on meshes of some size.
   EXPECT_GT(extraordinary, meshes.size());
-  EXPECT_GT(quads, 10000u);
+  EXPECT_GT(quads, 5000u);
 }
 
 TEST(Properties, RandomMeshesHaveBordersAndComponentsAsAsked) {
