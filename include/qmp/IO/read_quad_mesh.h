@@ -157,8 +157,11 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
     throw file_error(file, line_number, "expected the vertex and face counts, found '" + line + "'");
   points.clear();
   polygons.clear();
-  points.reserve(static_cast<std::size_t>(nv));
-  polygons.reserve(static_cast<std::size_t>(nf));
+  // The counts are not trusted with memory: a 20-byte file may announce 10^12 vertices, and must
+  // get "the file ends after ..." rather than an allocation failure.
+  const long long reserve_limit = 1 << 20;
+  points.reserve(static_cast<std::size_t>(std::min(nv, reserve_limit)));
+  polygons.reserve(static_cast<std::size_t>(std::min(nf, reserve_limit)));
   for (long long i = 0; i < nv; ++i) {
     if (!next_line()) {
       std::ostringstream out;
@@ -261,6 +264,38 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
   if (points.empty() && polygons.empty()) throw file_error(file, 0, "the file holds no vertex and no face");
 }
 
+// CGAL's PLY reader (CGAL 5.5) trusts the header in two ways that crash on a bad file: it adds
+// each "property" to the last "element" without checking that there is one (back() on an empty
+// vector), and it reads the vertex coordinates x, y, z as float or double without checking their
+// type (a null pointer from a dynamic_cast for `property int z`). The header is checked here
+// first, and the stream rewound.
+inline void check_ply_header(std::istream& in, const std::string& file) {
+  std::string line;
+  std::size_t line_number = 0;
+  std::string element;
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream words(line);
+    std::string keyword, type, name;
+    words >> keyword;
+    if (keyword == "element") {
+      words >> element;
+      if (element.empty()) element = "?";
+    }
+    if (keyword == "property") {
+      if (element.empty()) throw file_error(file, line_number, "PLY header: a property before any element");
+      words >> type >> name;
+      if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
+          type != "float32" && type != "double" && type != "float64")
+        throw file_error(file, line_number,
+                         "PLY header: vertex coordinate '" + name + "' of type '" + type + "'; qmp reads float and double");
+    }
+    if (keyword == "end_header") break;
+  }
+  in.clear();
+  in.seekg(0);
+}
+
 inline std::string lowercase_extension(const std::string& file) {
   const std::size_t dot = file.find_last_of('.');
   if (dot == std::string::npos || (file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/')))
@@ -290,6 +325,7 @@ void read_polygon_soup(const std::string& file, std::vector<Point>& points,
   } else {
     points.clear();
     polygons.clear();
+    internal::check_ply_header(in, file);
     if (!CGAL::IO::read_PLY(in, points, polygons))
       throw internal::file_error(file, 0, "cannot parse the file as PLY");
   }
