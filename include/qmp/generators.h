@@ -123,11 +123,29 @@ void make_cylinder(PolygonMesh& mesh, int around, int along, double radius = 1.0
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mesh);
 }
 
+namespace internal {
+
+// CGAL's Linear_mask_3 leaves the new point of a border vertex unset (its border_node() writes the
+// edge point only, and PQQ does not call vertex_node() for border vertices): the vertex keeps its
+// place, as inside.
+template <typename PolygonMesh>
+struct Midpoint_mask : CGAL::Linear_mask_3<PolygonMesh> {
+  using Base = CGAL::Linear_mask_3<PolygonMesh>;
+  using Base::Base;
+  void border_node(typename Base::halfedge_descriptor h, typename Base::Point& edge_point,
+                   typename Base::Point& vertex_point) {
+    Base::edge_node(h, edge_point);
+    vertex_point = get(this->vpmap, target(h, *(this->pmesh)));
+  }
+};
+
+}  // namespace internal
+
 /// Splits every quad of `mesh` into four (linear subdivision: new vertices at edge midpoints and
 /// face centroids), `steps` times.
 template <typename PolygonMesh>
 void refine_quad_mesh(PolygonMesh& mesh, int steps = 1) {
-  CGAL::Subdivision_method_3::PQQ(mesh, CGAL::Linear_mask_3<PolygonMesh>(&mesh, get(CGAL::vertex_point, mesh)),
+  CGAL::Subdivision_method_3::PQQ(mesh, internal::Midpoint_mask<PolygonMesh>(&mesh, get(CGAL::vertex_point, mesh)),
                                   CGAL::parameters::number_of_iterations(steps));
 }
 
