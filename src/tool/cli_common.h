@@ -22,21 +22,40 @@ namespace qmp_cli {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
+// The exit statuses of the tool, as `qmp --help` lists them.
 constexpr int exit_input_error = 1;      // unreadable or invalid input
-constexpr int exit_usage_error = 2;      // bad command line
-constexpr int exit_algorithm_error = 3;  // no valid partition could be made (never seen)
-constexpr int exit_output_error = 4;     // an output cannot be written
+constexpr int exit_usage_error = 2;      // bad command line (or a value the library rejects)
+constexpr int exit_algorithm_error = 3;  // the computation failed: no valid partition, a singular fit
+constexpr int exit_output_error = 4;     // an output cannot be written, or would replace the input
+constexpr int exit_out_of_memory = 5;    // std::bad_alloc
+constexpr int exit_internal_error = 6;   // a CGAL precondition or another bug of qmp
 
 struct Usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An output that cannot be written (exit status 4).
+struct Output_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// `--opt=value` as `--opt value`, for every argument that starts with `--`.
+std::vector<std::string> split_option_values(const std::vector<std::string>& args);
+
+/// Refuses, before anything is computed, outputs that cannot be written or that would lose a
+/// file: an output that is the input or another output (the same file, by device and inode, or
+/// the same path), a folder, a file in a folder that does not exist, and an existing file without
+/// write permission (as `cp` does, qmp does not replace a read-only file). Empty names and "-"
+/// (standard output) are skipped. \throws Usage_error (same file) or Output_error.
+void check_outputs(const std::string& input, const std::vector<std::string>& outputs);
+
 inline double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Writes through a temporary file next to the target; `commit()` renames it into place, and an
-/// uncommitted file is removed, so that a failing run leaves nothing partial.
+/// Writes through a temporary file next to the target (same folder, so that the rename is atomic);
+/// `commit()` renames it into place, and an uncommitted file is removed, so that a failing run
+/// leaves nothing partial. \throws Output_error from commit().
 class Staged_file {
  public:
   explicit Staged_file(std::string target);
@@ -55,6 +74,18 @@ class Staged_file {
 /// A colour per patch id, neighbouring ids far apart.
 CGAL::IO::Color patch_colour(std::size_t patch);
 
+/// The output formats of `-o`, by the file's extension (case-insensitive).
+enum class Mesh_format { off, obj, ply };
+
+/// The format that `file`'s extension names. \throws Usage_error for any other extension.
+Mesh_format mesh_format(const std::string& file);
+
+/// Writes `mesh` to `path` in `format` with the patch of every face: PLY with a face property
+/// `patch` (int) and a colour, OFF with a colour per face, OBJ with one group `patch_N` per patch.
+/// \throws Output_error naming `target`.
+void write_patch_mesh(const std::string& path, const std::string& target, Mesh_format format, const Mesh& mesh,
+                      const std::vector<int>& face_patch);
+
 /// The options of `qmp partition` that other subcommands (which partition first) share. The
 /// defaults are the paper's full method: feature curves, speed control, path flipping and flat
 /// path removal with the smoothness criterion.
@@ -71,6 +102,11 @@ struct Partition_options {
   bool smoothness = true;   // removal: the boundary smoothness criterion
   double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
   bool stages = false;      // also run the methods before this one (mcg, sc, pf), for the report
+  std::vector<std::string> given;  // the options given on the command line, for check()
+
+  /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
+  /// fc, `--smooth-angle` without removal or with `--no-smoothness`, ...).
+  void check() const;
 
   qmp::Method method_enum() const;
 };
@@ -144,8 +180,8 @@ struct Partition_outcome {
   Paper_table table;  // for fc
 };
 
-/// Reads `input`, partitions it and checks the result.
-/// \throws qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition
+/// Reads `input`, partitions it and checks the result; calls `options.check()` first.
+/// \throws Usage_error, qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition
 /// could be made (the partition is checked before it is returned).
 Partition_outcome compute_partition(const std::string& input, const Partition_options& options);
 

@@ -4,9 +4,18 @@
 #include <qmp/IO/read_quad_mesh.h>
 #include <qmp/is_structured_partition.h>
 
+#include <CGAL/Surface_mesh/IO/PLY.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace qmp_cli {
@@ -24,8 +33,107 @@ Staged_file::~Staged_file() {
 }
 
 void Staged_file::commit() {
-  if (std::rename(temporary_.c_str(), target_.c_str()) != 0) throw std::runtime_error("cannot write " + target_);
+  if (std::rename(temporary_.c_str(), target_.c_str()) != 0)
+    throw Output_error("cannot write " + target_ + ": " + std::strerror(errno));
   done_ = true;
+}
+
+std::vector<std::string> split_option_values(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    const std::size_t eq = a.find('=');
+    if (a.size() > 2 && a.compare(0, 2, "--") == 0 && eq != std::string::npos && eq > 2) {
+      out.push_back(a.substr(0, eq));
+      out.push_back(a.substr(eq + 1));
+    } else {
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+void check_outputs(const std::string& input, const std::vector<std::string>& outputs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  auto same_file = [&](const std::string& a, const std::string& b) {
+    if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+    return fs::weakly_canonical(fs::absolute(a, ec), ec) == fs::weakly_canonical(fs::absolute(b, ec), ec);
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const std::string& f = outputs[i];
+    if (f.empty() || f == "-") continue;
+    if (!input.empty() && same_file(f, input)) throw Usage_error("output " + f + " is the input file: qmp does not overwrite its input");
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].empty() && outputs[j] != "-" && same_file(f, outputs[j]))
+        throw Usage_error("outputs " + outputs[j] + " and " + f + " are the same file");
+    const fs::path parent = fs::absolute(f, ec).parent_path();
+    if (!fs::is_directory(parent, ec)) throw Output_error("cannot write " + f + ": the folder " + parent.string() + " does not exist");
+    if (fs::is_directory(f, ec)) throw Output_error("cannot write " + f + ": it is a folder");
+    if (fs::exists(f, ec)) {
+      // root may write any file: the permission bits say whether the user meant it to be kept
+      const fs::perms p = fs::status(f, ec).permissions();
+      const fs::perms write = fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write;
+      if (::access(f.c_str(), W_OK) != 0 || (p & write) == fs::perms::none)
+        throw Output_error("cannot write " + f + ": the file is read-only (qmp does not replace it)");
+    }
+    if (::access(parent.c_str(), W_OK) != 0) throw Output_error("cannot write " + f + ": the folder is not writable");
+  }
+}
+
+Mesh_format mesh_format(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".ply") return Mesh_format::ply;
+  if (ext == ".off") return Mesh_format::off;
+  if (ext == ".obj") return Mesh_format::obj;
+  throw Usage_error("output " + file + ": unknown mesh format '" + ext + "' (qmp writes .off, .obj and .ply)");
+}
+
+void write_patch_mesh(const std::string& path, const std::string& target, Mesh_format format, const Mesh& mesh,
+                      const std::vector<int>& face_patch) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
+  out.precision(17);
+  if (format == Mesh_format::ply) {
+    Mesh copy = mesh;
+    auto patch_map = copy.add_property_map<Mesh::Face_index, int>("f:patch", -1).first;
+    auto colour_map = copy.add_property_map<Mesh::Face_index, CGAL::IO::Color>("f:color").first;
+    for (Mesh::Face_index f : faces(copy)) {
+      patch_map[f] = face_patch[f];
+      colour_map[f] = patch_colour(static_cast<std::size_t>(face_patch[f]));
+    }
+    if (!CGAL::IO::write_PLY(out, copy, CGAL::parameters::use_binary_mode(false).stream_precision(17)))
+      throw Output_error("cannot write " + target);
+  } else if (format == Mesh_format::off) {
+    // OFF has no named face properties: the patch is the face's colour (0..255 per channel)
+    out << "OFF\n" << num_vertices(mesh) << " " << num_faces(mesh) << " 0\n";
+    for (Mesh::Vertex_index v : vertices(mesh)) {
+      const auto& p = mesh.point(v);
+      out << p.x() << " " << p.y() << " " << p.z() << "\n";
+    }
+    for (Mesh::Face_index f : faces(mesh)) {
+      out << degree(f, mesh);
+      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) out << " " << static_cast<std::size_t>(v);
+      const CGAL::IO::Color c = patch_colour(static_cast<std::size_t>(face_patch[f]));
+      out << " " << int(c.r()) << " " << int(c.g()) << " " << int(c.b()) << "\n";
+    }
+  } else {
+    // OBJ: one group per patch, reopened whenever the file's face order comes back to it
+    out << "# qmp partition: the faces of patch N are in group patch_N\n";
+    for (Mesh::Vertex_index v : vertices(mesh)) {
+      const auto& p = mesh.point(v);
+      out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
+    }
+    int group = -1;
+    for (Mesh::Face_index f : faces(mesh)) {
+      if (face_patch[f] != group) out << "g patch_" << (group = face_patch[f]) << "\n";
+      out << "f";
+      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) out << " " << static_cast<std::size_t>(v) + 1;
+      out << "\n";
+    }
+  }
+  out.flush();
+  if (!out) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
 }
 
 CGAL::IO::Color patch_colour(std::size_t patch) {
@@ -53,17 +161,21 @@ const char* const partition_options_help =
     "                         pf: speed control, then path flipping\n"
     "    --stages             also run the methods before M (mcg, sc, pf) and report each stage\n"
     "    --alpha A            weight of flat edges in the path cost F = -C + A D (default 0.4)\n"
-    "    --epsilon E          an edge with dihedral angle <= E radians is flat (default 1.0; 0.2 for smooth models)\n"
-    "    --rho R              feature edges have a dihedral angle > R radians: the feature curves of fc\n"
-    "                         and the reported feature coverage (default 0.4)\n"
+    "    --epsilon E          an edge with dihedral angle <= E radians is flat, E in [0, pi]\n"
+    "                         (default 1.0; 0.2 for smooth models)\n"
+    "    --rho R              feature edges have a dihedral angle > R radians, R in [0, pi]: they make\n"
+    "                         the feature curves of fc and the reported feature coverage (default 0.4)\n"
     "    --search greedy|random  path flipping search (default greedy)\n"
     "    --seed N             seed of the random search (default 0)\n"
     "    --tau T              fc: feature curves shorter than T edges are discarded (default 15)\n"
     "    --no-tagging         fc: keep the sharp edges alongside a feature curve\n"
     "    --no-remove-flat     fc: no flat path removal (--remove-flat, the default, removes them)\n"
     "    --eta H              removal: the cost above which a path is flat (default 0)\n"
-    "    --smooth-angle P     removal is undone where it would leave a kink above P degrees (default 25)\n"
-    "    --no-smoothness      removal: no smoothness criterion\n";
+    "    --smooth-angle P     removal: a path is kept where removing it would leave a kink above P\n"
+    "                         degrees, P in [0, 180] (default 25)\n"
+    "    --no-smoothness      removal: no smoothness criterion\n"
+    "  An option that does nothing with the chosen method (--tau without fc, --smooth-angle with\n"
+    "  --no-remove-flat or --no-smoothness, ...) is an error. --opt=value is --opt value.\n";
 
 double parse_number(const std::string& option, const std::string& text) {
   std::size_t used = 0;
@@ -91,12 +203,12 @@ long parse_integer(const std::string& option, const std::string& text, long lo, 
   return value;
 }
 
-bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options) {
+namespace {
+
+template <typename Value, typename Angle>
+bool parse_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options, Value value,
+                  Angle angle, double pi) {
   const std::string& a = args[i];
-  auto value = [&]() -> const std::string& {
-    if (i + 1 >= args.size()) throw Usage_error("option " + a + " needs a value");
-    return args[++i];
-  };
   if (a == "--method") {
     options.method = value();
     if (options.method != "mcg" && options.method != "sc" && options.method != "pf" && options.method != "fc")
@@ -104,9 +216,9 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   } else if (a == "--alpha") {
     options.alpha = parse_number(a, value());
   } else if (a == "--epsilon") {
-    options.epsilon = parse_number(a, value());
+    options.epsilon = angle(0, pi, "radians");
   } else if (a == "--rho") {
-    options.rho = parse_number(a, value());
+    options.rho = angle(0, pi, "radians");
   } else if (a == "--tau") {
     options.tau = static_cast<std::size_t>(parse_integer(a, value(), 1, 1000000));
   } else if (a == "--no-tagging") {
@@ -120,7 +232,7 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   } else if (a == "--eta") {
     options.eta = parse_number(a, value());
   } else if (a == "--smooth-angle") {
-    options.smooth_angle = parse_number(a, value()) * boost::math::constants::pi<double>() / 180;
+    options.smooth_angle = angle(0, 180, "degrees") * pi / 180;
   } else if (a == "--no-smoothness") {
     options.smoothness = false;
   } else if (a == "--search") {
@@ -137,6 +249,42 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options) {
+  const std::string& a = args[i];
+  auto value = [&]() -> const std::string& {
+    if (i + 1 >= args.size()) throw Usage_error("option " + a + " needs a value");
+    return args[++i];
+  };
+  const double pi = boost::math::constants::pi<double>();
+  auto angle = [&](double lo, double hi, const char* unit) {
+    const std::string& text = value();
+    const double x = parse_number(a, text);
+    if (x < lo || x > hi)
+      throw Usage_error("option " + a + " needs an angle from " + (hi > 4 ? "0 to 180" : "0 to pi (3.14159...)") + " " +
+                        unit + ", not '" + text + "'");
+    return x;
+  };
+  const std::size_t before = i;
+  const bool known = parse_option(args, i, options, value, angle, pi);
+  if (known) options.given.push_back(args[before]);
+  return known;
+}
+
+
+void Partition_options::check() const {
+  auto has = [&](const char* o) { return std::find(given.begin(), given.end(), o) != given.end(); };
+  const bool fc = method == "fc";
+  for (const char* o : {"--tau", "--no-tagging", "--remove-flat", "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
+    if (has(o) && !fc) throw Usage_error(std::string("option ") + o + " applies to --method fc only, not " + method);
+  for (const char* o : {"--eta", "--smooth-angle", "--no-smoothness"})
+    if (has(o) && !remove_flat)
+      throw Usage_error(std::string("option ") + o + " applies to flat path removal, which --no-remove-flat turns off");
+  if (has("--smooth-angle") && !smoothness)
+    throw Usage_error("option --smooth-angle sets the smoothness criterion, which --no-smoothness turns off");
 }
 
 qmp::Method Partition_options::method_enum() const {
@@ -178,6 +326,7 @@ std::vector<int> labels_of(const Graph& mg, const std::vector<qmp::Path_snapshot
 }  // namespace
 
 Partition_outcome compute_partition(const std::string& input, const Partition_options& options) {
+  options.check();
   Partition_outcome out;
   auto clock = std::chrono::steady_clock::now();
   auto lap = [&](const char* step) {

@@ -258,7 +258,7 @@ void stage(std::vector<Staged_file>& staged, const std::string& target, Write wr
     // Name the file the user asked for, not the temporary.
     std::string message = e.what();
     for (std::size_t at; (at = message.find(temporary)) != std::string::npos;) message.replace(at, temporary.size(), target);
-    throw std::runtime_error(message);
+    throw Output_error(message);
   }
 }
 

@@ -1,10 +1,12 @@
 // qmp: the command-line tool.
 //
-//   qmp partition INPUT [--method mcg] [-o OUT.ply] [--report REPORT.json]
+//   qmp partition INPUT [partition options] [-o OUT.ply|OUT.off|OUT.obj] [--report REPORT.json|-]
+//   qmp fit INPUT [partition options] [fit options]
 //   qmp example NAME -o OUT.off
 //
-// Every output is written to a temporary file and renamed into place only once everything has been
-// computed and checked: a failing run leaves no partial file behind.
+// Outputs are checked before anything is computed (not the input, not each other, writable), each
+// is written to a temporary file in its folder, and all are renamed into place only once the whole
+// run has succeeded: a failing run leaves no file behind. The summary is printed after that.
 #include "cli_common.h"
 
 #include <qmp/generators.h>
@@ -12,12 +14,15 @@
 #include <boost/math/constants/constants.hpp>
 
 #include <CGAL/Surface_mesh/IO/OFF.h>
-#include <CGAL/Surface_mesh/IO/PLY.h>
+#include <CGAL/exceptions.h>
 
 #include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <iostream>
+#include <new>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,7 +39,7 @@ const char* const usage_head =
     R"(qmp: feature-aware partitions of quad meshes from the motorcycle graph
 
 Usage:
-  qmp partition INPUT [partition options] [-o OUT.ply] [--report REPORT.json] [--quiet]
+  qmp partition INPUT [partition options] [-o OUT.ply|.off|.obj] [--report REPORT.json|-] [--quiet]
   qmp fit INPUT [partition options] [fit options]      (when built with the B-spline module)
   qmp example NAME -o OUT.off
   qmp --help | --version
@@ -43,17 +48,31 @@ qmp partition
   Reads INPUT (.off, .obj or .ply; a pure quad mesh, manifold, consistently oriented), partitions
   it into structured patches (grids of quads with no extraordinary vertex inside, T-junctions
   allowed) whose boundaries follow the feature curves, and prints a summary. Without -o or
-  --report nothing is written. Partition options:
+  --report nothing is written. Partition options (--opt=value is --opt value):
 )";
 
 const char* const usage_tail =
-    R"(    -o, --output FILE    the mesh as PLY, with per-face properties `patch` (int) and a colour
+    R"(    -o, --output FILE    the mesh with the patch of every face, in the format of FILE's extension:
+                         .ply (face properties `patch` (int) and a colour), .off (a colour per
+                         face), .obj (one group `patch_N` per patch); any other is refused
     --report FILE        a JSON report: counts, every path, timings, the patch of every face
-                         (schema in doc/report.md)
+                         (schema in doc/report.md); `--report -` writes it to standard output,
+                         instead of the summary
     --quiet              no summary on standard output
-  Exit status: 0 on success, 1 for an unreadable or invalid input (the message names the file and
-  the offending element), 2 for a bad command line, 3 if no valid partition could be made, 4 if
-  an output cannot be written (no output is left half-written in any case).
+  Outputs: an output that is the input or another output of the same run is refused (exit 2); an
+  existing output is replaced, unless it is read-only: as `cp` does, qmp then refuses (exit 4).
+  Outputs are checked before the computation, and written only once the whole run has succeeded.
+
+Exit status (every command):
+  0  success
+  1  unreadable or invalid input (the message names the file and the offending element)
+  2  bad command line: unknown option, bad value, an option that does nothing with the chosen
+     method, an output that is the input or another output
+  3  the computation failed: no valid partition could be made, a fitting system is singular
+  4  an output cannot be written (folder missing or not writable, read-only file, disk full)
+  5  out of memory
+  6  internal error (a CGAL precondition or another bug of qmp: please report it)
+  No output is written, in part or whole, unless the status is 0.
 
 qmp example NAME
   Writes a built-in example mesh as OFF. NAME is one of:
@@ -67,6 +86,15 @@ Example:
   qmp example bracket -o bracket.off
   qmp partition bracket.off -o bracket_patches.ply --report bracket_report.json
 )";
+
+// CGAL's messages span several lines; the tool's errors are one line.
+std::string one_line(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out += (out.empty() ? "" : "; ") + line;
+  return out;
+}
 
 void print_usage(std::ostream& out) {
   out << usage_head << partition_options_help << usage_tail;
@@ -169,6 +197,31 @@ Json report_json(const std::string& input, const Partition_options& options, con
   return report;
 }
 
+void print_summary(const std::string& input, const Partition_options& options, const Partition_outcome& r) {
+  const qmp::Partition_statistics& s = r.statistics;
+  std::cout << input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads, "
+            << s.extraordinary_vertices << " extraordinary vertices, " << r.border_edges << " border edges\n"
+            << "method " << options.method << ": " << s.patches << " patches, " << s.t_junctions << " T-junctions, "
+            << s.plus_junctions << " + junctions, " << s.paths << " paths (" << s.cut_paths << " cuts), "
+            << s.traced_edges << " traced edges\n";
+  for (const Stage_result& st : r.stages)
+    std::cout << "  stage " << st.name << ": G_W = " << st.cost << ", " << st.patches << " patches, " << st.t_junctions
+              << " T-junctions, feature coverage " << st.coverage.covered << ", " << st.ms << " ms\n";
+  if (options.method == "fc") {
+    const Paper_table& t = r.table;
+    std::cout << "  feature curves: " << r.feature_curves.size() << "; N_t1/N_s1 " << t.n_t1 << "/" << t.n_s1;
+    if (r.has_removal && (t.has_variant || !options.smoothness))
+      std::cout << ", after flat path removal without smoothness N_t2/N_s2 " << t.n_t2 << "/" << t.n_s2;
+    if (r.has_removal && (t.has_variant || options.smoothness))
+      std::cout << ", after flat path removal with smoothness N_t3/N_s3 " << t.n_t3 << "/" << t.n_s3;
+    std::cout << "\n";
+  }
+  if (options.method == "pf" || options.method == "fc")
+    std::cout << "  path flipping: " << r.flips.iterations << " flips, " << r.flips.candidates_evaluated
+              << " candidates evaluated\n";
+  std::cout << "every patch is a grid disk (checked)\n";
+}
+
 int run_partition(const std::vector<std::string>& args) {
   std::string input, output, report_file;
   Partition_options options;
@@ -182,6 +235,7 @@ int run_partition(const std::vector<std::string>& args) {
     if (parse_partition_option(args, i, options)) continue;
     if (a == "-o" || a == "--output") {
       output = value();
+      if (output == "-") throw Usage_error("-o - : the mesh cannot go to standard output; name a .ply, .off or .obj file");
     } else if (a == "--report") {
       report_file = value();
     } else if (a == "--quiet") {
@@ -195,54 +249,34 @@ int run_partition(const std::vector<std::string>& args) {
     }
   }
   if (input.empty()) throw Usage_error("qmp partition needs an input file");
+  options.check();
+  const Mesh_format format = output.empty() ? Mesh_format::ply : mesh_format(output);
+  check_outputs(input, {output, report_file});
 
   Partition_outcome r = compute_partition(input, options);
-  const qmp::Partition_statistics& s = r.statistics;
-  if (!quiet) {
-    std::cout << input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads, "
-              << s.extraordinary_vertices << " extraordinary vertices, " << r.border_edges << " border edges\n"
-              << "method " << options.method << ": " << s.patches << " patches, " << s.t_junctions
-              << " T-junctions, " << s.plus_junctions << " + junctions, " << s.paths << " paths (" << s.cut_paths
-              << " cuts), " << s.traced_edges << " traced edges\n";
-    for (const Stage_result& st : r.stages)
-      std::cout << "  stage " << st.name << ": G_W = " << st.cost << ", " << st.patches << " patches, "
-                << st.t_junctions << " T-junctions, feature coverage " << st.coverage.covered << ", " << st.ms
-                << " ms\n";
-    if (options.method == "fc") {
-      const Paper_table& t = r.table;
-      std::cout << "  feature curves: " << r.feature_curves.size() << "; N_t1/N_s1 " << t.n_t1 << "/" << t.n_s1;
-      if (r.has_removal && (t.has_variant || !options.smoothness))
-        std::cout << ", after flat path removal without smoothness N_t2/N_s2 " << t.n_t2 << "/" << t.n_s2;
-      if (r.has_removal && (t.has_variant || options.smoothness))
-        std::cout << ", after flat path removal with smoothness N_t3/N_s3 " << t.n_t3 << "/" << t.n_s3;
-      std::cout << "\n";
-    }
-    if (options.method == "pf" || options.method == "fc")
-      std::cout << "  path flipping: " << r.flips.iterations << " flips, " << r.flips.candidates_evaluated
-                << " candidates evaluated\n";
-    std::cout << "every patch is a grid disk (checked)\n";
-  }
 
+  // Everything is computed: write each output to its temporary file, then rename them all.
   std::vector<Staged_file> staged;
-  if (!report_file.empty()) {
+  std::string report_text;
+  if (!report_file.empty()) report_text = report_json(input, options, r).dump(1) + "\n";
+  if (!report_file.empty() && report_file != "-") {
     staged.emplace_back(report_file);
     std::ofstream out(staged.back().temporary());
-    out << report_json(input, options, r).dump(1) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + report_file);
+    out << report_text;
+    out.flush();
+    if (!out) throw Output_error("cannot write " + report_file);
   }
   if (!output.empty()) {
-    auto patch_map = r.mesh.add_property_map<Mesh::Face_index, int>("f:patch", -1).first;
-    auto colour_map = r.mesh.add_property_map<Mesh::Face_index, CGAL::IO::Color>("f:color").first;
-    for (Mesh::Face_index f : faces(r.mesh)) {
-      patch_map[f] = r.face_patch[f];
-      colour_map[f] = patch_colour(static_cast<std::size_t>(r.face_patch[f]));
-    }
     staged.emplace_back(output);
-    std::ofstream out(staged.back().temporary(), std::ios::binary);
-    if (!CGAL::IO::write_PLY(out, r.mesh, CGAL::parameters::use_binary_mode(false).stream_precision(17)) || !out)
-      throw std::runtime_error("cannot write " + output);
+    write_patch_mesh(staged.back().temporary(), output, format, r.mesh, r.face_patch);
   }
   for (Staged_file& f : staged) f.commit();
+  if (report_file == "-") {
+    std::cout << report_text << std::flush;
+    if (!std::cout) throw Output_error("cannot write the report to standard output");
+  } else if (!quiet) {
+    print_summary(input, options, r);
+  }
   return 0;
 }
 
@@ -261,11 +295,12 @@ int run_example(const std::vector<std::string>& args) {
   if (name.empty() || output.empty()) throw Usage_error("qmp example needs a NAME and -o OUT.off");
   Mesh mesh;
   if (!qmp::make_example(name, mesh)) throw Usage_error("unknown example '" + name + "' (available: bracket, torus, cylinder)");
+  check_outputs("", {output});
   Staged_file file(output);
   {
     std::ofstream out(file.temporary());
     if (!CGAL::IO::write_OFF(out, mesh, CGAL::parameters::stream_precision(17)) || !out)
-      throw std::runtime_error("cannot write " + output);
+      throw Output_error("cannot write " + output);
   }
   file.commit();
   std::cout << "wrote " << output << ": " << num_vertices(mesh) << " vertices, " << num_faces(mesh) << " quads\n";
@@ -275,7 +310,7 @@ int run_example(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+  std::vector<std::string> args = split_option_values(std::vector<std::string>(argv + 1, argv + argc));
   try {
     if (args.empty()) {
       print_usage(std::cerr);
@@ -304,11 +339,34 @@ int main(int argc, char** argv) {
   } catch (const qmp::Invalid_mesh_error& e) {
     std::cerr << "qmp: error: " << e.what() << "\n";
     return exit_input_error;
-  } catch (const qmp::Partition_failure& e) {
-    std::cerr << "qmp: error: " << e.what() << "\n";
-    return exit_algorithm_error;
-  } catch (const std::exception& e) {  // an output that cannot be written, and the like
+  } catch (const Output_error& e) {
     std::cerr << "qmp: error: " << e.what() << "\n";
     return exit_output_error;
+  } catch (const qmp::Partition_failure& e) {
+    std::cerr << "qmp: error: no valid partition: " << e.what() << "\n";
+    return exit_algorithm_error;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "qmp: error: out of memory\n";
+    return exit_out_of_memory;
+  } catch (const CGAL::Failure_exception& e) {  // a CGAL precondition, assertion or postcondition
+    std::cerr << "qmp: internal error (please report it): " << one_line(e.what()) << "\n";
+    return exit_internal_error;
+  } catch (const std::invalid_argument& e) {
+    // every command-line value is checked against the library's ranges before the computation, so
+    // this is a value the library computed and then rejected
+    std::cerr << "qmp: error: the computation failed: " << e.what() << "\n";
+    return exit_algorithm_error;
+  } catch (const std::logic_error& e) {
+    std::cerr << "qmp: internal error (please report it): " << e.what() << "\n";
+    return exit_internal_error;
+  } catch (const std::runtime_error& e) {  // a singular fitting system and the like
+    std::cerr << "qmp: error: the computation failed: " << e.what() << "\n";
+    return exit_algorithm_error;
+  } catch (const std::exception& e) {
+    std::cerr << "qmp: internal error (please report it): " << e.what() << "\n";
+    return exit_internal_error;
+  } catch (...) {
+    std::cerr << "qmp: internal error (please report it): an unknown exception\n";
+    return exit_internal_error;
   }
 }
