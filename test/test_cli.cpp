@@ -2,8 +2,10 @@
 #include "test_support.h"
 
 #include <qmp/IO/read_quad_mesh.h>
+#include <qmp/generators.h>
 #include <qmp/partition_quad_mesh.h>
 
+#include <CGAL/Surface_mesh/IO/OFF.h>
 #include <CGAL/Surface_mesh/IO/PLY.h>
 
 #include <nlohmann/json.hpp>
@@ -265,4 +267,208 @@ TEST(Cli, SharedBadMeshesFail) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << f;
   }
+}
+
+namespace {
+
+// A scratch folder of its own for one test, with the bracket example in it.
+std::filesystem::path bracket_folder(const std::string& name) {
+  const auto d = scratch_dir() / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  EXPECT_EQ(run_qmp("example bracket -o " + (d / "bracket.off").string()).status, 0);
+  return d;
+}
+
+std::vector<int> report_face_patch(const std::filesystem::path& report) {
+  return nlohmann::json::parse(slurp(report))["face_patch"].get<std::vector<int>>();
+}
+
+}  // namespace
+
+TEST(Cli, RefusesAnOutputThatIsTheInputOrAnotherOutput) {
+  const auto d = bracket_folder("same_file");
+  const auto off = d / "bracket.off", ply = d / "bracket.ply";
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + ply.string()).status, 0);
+  const std::string off_text = slurp(off), ply_text = slurp(ply);
+  std::filesystem::create_hard_link(off, d / "link.off");
+  std::filesystem::create_directories(d / "sub");
+  for (const std::string& args :
+       {"partition " + ply.string() + " -o " + ply.string(), "partition " + off.string() + " --report " + off.string(),
+        "partition " + off.string() + " --report " + (d / "sub" / ".." / "bracket.off").string(),
+        "partition " + off.string() + " -o " + (d / "link.off").string()}) {
+    const Cli_run r = run_qmp(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(off), off_text) << args;
+    EXPECT_EQ(slurp(ply), ply_text) << args;
+  }
+  // two outputs on one file: refused before anything is computed, nothing written
+  const auto x = d / "x.ply";
+  const Cli_run both = run_qmp("partition " + off.string() + " -o " + x.string() + " --report " + x.string());
+  EXPECT_EQ(both.status, 2) << both.err;
+  EXPECT_NE(both.err.find("are the same file"), std::string::npos) << both.err;
+  EXPECT_FALSE(std::filesystem::exists(x));
+  for (const auto& entry : std::filesystem::directory_iterator(d))
+    EXPECT_EQ(entry.path().string().find(".partial-"), std::string::npos) << "left behind: " << entry.path();
+}
+
+// As `cp` (without -f) does: a read-only file is not replaced; the run fails before computing.
+TEST(Cli, ReadOnlyOutputIsNotReplaced) {
+  const auto d = bracket_folder("read_only");
+  const auto off = d / "bracket.off", kept = d / "kept.json", report = d / "report.json";
+  std::ofstream(kept) << "keep me\n";
+  std::filesystem::permissions(kept, std::filesystem::perms::owner_read | std::filesystem::perms::group_read |
+                                         std::filesystem::perms::others_read);
+  const Cli_run r = run_qmp("partition " + off.string() + " --report " + kept.string() + " -o " + (d / "a.ply").string());
+  EXPECT_EQ(r.status, 4) << r.err;
+  EXPECT_NE(r.err.find("read-only"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "") << "no summary for a failed run";
+  EXPECT_EQ(slurp(kept), "keep me\n");
+  EXPECT_FALSE(std::filesystem::exists(d / "a.ply"));
+  // a writable existing file is replaced
+  std::ofstream(report) << "old\n";
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet --report " + report.string()).status, 0);
+  EXPECT_EQ(report_face_patch(report).size(), 1312u);
+}
+
+TEST(Cli, WritesTheFormatTheExtensionNames) {
+  const auto d = bracket_folder("formats");
+  const auto off = d / "bracket.off", json = d / "r.json";
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet --report " + json.string()).status, 0);
+  const std::vector<int> patch = report_face_patch(json);
+  const std::size_t patches = std::set<int>(patch.begin(), patch.end()).size();
+
+  // OFF: a colour per face, one per patch; qmp reads it back
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "out.off").string()).status, 0);
+  {
+    std::ifstream in(d / "out.off");
+    std::string magic;
+    std::size_t nv = 0, nf = 0, ne = 0;
+    in >> magic >> nv >> nf >> ne;
+    ASSERT_EQ(magic, "OFF");
+    ASSERT_EQ(nf, 1312u);
+    std::string line;
+    for (std::size_t i = 0; i <= nv; ++i) std::getline(in, line);
+    std::map<int, std::array<int, 3>> colour_of;
+    std::set<std::array<int, 3>> colours;
+    for (std::size_t f = 0; f < nf; ++f) {
+      int k = 0, v = 0;
+      std::array<int, 3> c{};
+      in >> k;
+      for (int j = 0; j < k; ++j) in >> v;
+      in >> c[0] >> c[1] >> c[2];
+      ASSERT_TRUE(in) << "face " << f << " has no colour";
+      auto [it, inserted] = colour_of.emplace(patch[f], c);
+      EXPECT_EQ(it->second, c) << "face " << f;
+      colours.insert(c);
+    }
+    EXPECT_EQ(colours.size(), patches);
+  }
+  Mesh m;
+  EXPECT_NO_THROW(qmp::IO::read_quad_mesh((d / "out.off").string(), m));
+  EXPECT_EQ(num_faces(m), 1312u);
+
+  // OBJ: one group patch_N per patch, face for face
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "out.obj").string()).status, 0);
+  {
+    std::ifstream in(d / "out.obj");
+    std::vector<int> group_of_face;
+    int group = -1;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g patch_", 0) == 0) group = std::stoi(line.substr(8));
+      if (line.rfind("f ", 0) == 0) group_of_face.push_back(group);
+    }
+    EXPECT_EQ(group_of_face, patch);
+  }
+  Mesh o;
+  EXPECT_NO_THROW(qmp::IO::read_quad_mesh((d / "out.obj").string(), o));
+  EXPECT_EQ(num_faces(o), 1312u);
+
+  // PLY, whatever the case of the extension
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "OUT.PLY").string()).status, 0);
+  EXPECT_EQ(slurp(d / "OUT.PLY").rfind("ply\n", 0), 0u);
+
+  const Cli_run stl = run_qmp("partition " + off.string() + " -o " + (d / "out.stl").string());
+  EXPECT_EQ(stl.status, 2);
+  EXPECT_NE(stl.err.find("unknown mesh format '.stl'"), std::string::npos) << stl.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "out.stl"));
+}
+
+TEST(Cli, OptionsThatDoNothingAndAnglesOutOfRangeAreRefused) {
+  const auto d = bracket_folder("options");
+  const std::string off = (d / "bracket.off").string();
+  for (const char* args :
+       {"--method mcg --tau 4", "--method pf --no-tagging", "--method sc --remove-flat", "--method pf --no-remove-flat",
+        "--method mcg --eta 1", "--method sc --smooth-angle 30", "--method pf --no-smoothness",
+        "--no-remove-flat --smooth-angle 30", "--no-remove-flat --eta 1", "--no-smoothness --smooth-angle 30",
+        "--smooth-angle -25", "--smooth-angle 200", "--rho 100", "--rho -1", "--epsilon 4"}) {
+    const Cli_run r = run_qmp("partition " + off + " --quiet " + std::string(args));
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << "one line and the hint: " << r.err;
+  }
+  EXPECT_EQ(run_qmp("partition " + off + " --quiet --smooth-angle 180 --rho 3.14").status, 0);
+
+  // --opt=value is --opt value
+  const auto a = d / "a.json", b = d / "b.json";
+  ASSERT_EQ(run_qmp("partition " + off + " --quiet --method=pf --alpha=0.3 --report=" + a.string()).status, 0);
+  ASSERT_EQ(run_qmp("partition " + off + " --quiet --method pf --alpha 0.3 --report " + b.string()).status, 0);
+  const nlohmann::json ra = nlohmann::json::parse(slurp(a)), rb = nlohmann::json::parse(slurp(b));
+  EXPECT_EQ(ra["method"], "pf");
+  EXPECT_DOUBLE_EQ(ra["parameters"]["alpha"].get<double>(), 0.3);
+  EXPECT_EQ(ra["face_patch"], rb["face_patch"]);
+
+  // --report - writes the report to standard output, and no file named -
+  const Cli_run r = run_qmp("partition " + off + " --report -");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\n", 0), 0u) << "the report instead of the summary";
+  EXPECT_EQ(nlohmann::json::parse(r.out)["face_patch"].size(), 1312u);
+  EXPECT_FALSE(std::filesystem::exists(d / "-"));
+  EXPECT_FALSE(std::filesystem::exists("-"));
+}
+
+// Every status that `qmp --help` lists, and what produces it.
+TEST(Cli, ExitStatusesAreTheDocumentedOnes) {
+  const Cli_run help = run_qmp("--help");
+  for (const char* line : {"  0  success", "  1  unreadable or invalid input", "  2  bad command line",
+                           "  3  the computation failed", "  4  an output cannot be written", "  5  out of memory",
+                           "  6  internal error"})
+    EXPECT_NE(help.out.find(line), std::string::npos) << line;
+  EXPECT_NE(help.out.find("qmp fit INPUT"), std::string::npos) << "the Usage block names fit";
+
+  const auto d = bracket_folder("statuses");
+  const std::string off = (d / "bracket.off").string();
+  EXPECT_EQ(run_qmp("partition " + (d / "missing.off").string()).status, 1);
+  EXPECT_EQ(run_qmp("partition " + off + " --frobnicate").status, 2);
+  EXPECT_EQ(run_qmp("partition " + off + " -o " + (d / "no" / "dir.ply").string()).status, 4);
+
+#ifndef __SANITIZE_ADDRESS__  // sanitizers reserve far more address space than this
+  // 5: out of memory, under a 60 MB address-space limit
+  if (!shared_meshes().empty()) {
+    const std::string command = "ulimit -v 60000; " + std::string(QMP_CLI) + " partition " +
+                                (shared_meshes() / "stress" / "neptune.obj").string() + " --quiet -o " +
+                                (d / "oom.ply").string() + " 2>" + (d / "oom.err").string();
+    const int raw = std::system(("sh -c '" + command + "'").c_str());
+    EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 5) << slurp(d / "oom.err");
+    EXPECT_EQ(slurp(d / "oom.err"), "qmp: error: out of memory\n");
+    EXPECT_FALSE(std::filesystem::exists(d / "oom.ply"));
+  }
+#endif
+
+  // 3: a computation that fails on a valid input. Every vertex at one point is a valid quad mesh
+  // (zero-area faces are allowed), and it partitions, but no surface can be fitted to it.
+  Mesh cylinder;
+  ASSERT_TRUE(qmp::make_example("cylinder", cylinder));
+  for (Mesh::Vertex_index v : vertices(cylinder)) cylinder.point(v) = Point(0, 0, 0);
+  const auto flat = d / "collapsed.off", report = d / "fit.json";
+  {
+    std::ofstream out(flat);
+    ASSERT_TRUE(CGAL::IO::write_OFF(out, cylinder));
+  }
+  EXPECT_EQ(run_qmp("partition " + flat.string() + " --quiet").status, 0);
+  const Cli_run fit = run_qmp("fit " + flat.string() + " --quiet --report " + report.string());
+  if (fit.err.find("unknown command") != std::string::npos) GTEST_SKIP() << "built without the B-spline module";
+  EXPECT_EQ(fit.status, 3) << fit.err;
+  EXPECT_EQ(fit.err, "qmp: error: the computation failed: qmp::bspline: the mesh has no non-degenerate face\n");
+  EXPECT_FALSE(std::filesystem::exists(report)) << "a failing run writes nothing";
 }
