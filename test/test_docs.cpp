@@ -120,9 +120,14 @@ TEST(Docs, SnippetsRunAndAgreeWithTheLibrary) {
                            qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true));
   EXPECT_EQ(staged, direct) << "the stage-by-stage snippet is the one-call method fc with removal";
 #ifdef QMP_DOCS_WITH_BSPLINE
-  const double deviation = fit_surfaces(read);
+  const fs::path step = fs::temp_directory_path() / ("qmp_docs_" + std::to_string(::getpid()) + ".step");
+  const double deviation = fit_surfaces(read, step.string());
   EXPECT_GE(deviation, 0);
   EXPECT_LT(deviation, 0.05);
+#ifdef QMP_WITH_OCCT
+  EXPECT_TRUE(fs::exists(step));
+#endif
+  fs::remove(step);
 #endif
 }
 

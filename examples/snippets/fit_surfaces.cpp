@@ -9,11 +9,13 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <string>
 #include <vector>
 
 using Mesh = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
 
-double fit_surfaces(const Mesh& mesh) {
+// Partitions, fits, measures; writes the surfaces to `step_file` when built with OpenCASCADE.
+double fit_surfaces(const Mesh& mesh, const std::string& step_file) {
   std::vector<int> patch(num_faces(mesh));
   auto face_patch = boost::make_iterator_property_map(patch.begin(), get(CGAL::face_index, mesh));
   qmp::partition_quad_mesh(mesh, face_patch);
@@ -23,7 +25,7 @@ double fit_surfaces(const Mesh& mesh) {
   qmp::bspline::Deviation_report d =
       qmp::bspline::measure_deviation(mesh, surfaces, bp::samples_per_quad(8, bp::keep_samples(true)));
 #ifdef QMP_WITH_OCCT
-  qmp::bspline::write_STEP("surfaces.step", surfaces);
+  qmp::bspline::write_STEP(step_file, surfaces);
 #endif
   return d.max_relative;
 }
