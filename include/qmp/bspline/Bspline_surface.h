@@ -74,7 +74,7 @@ inline void basis_derivatives(const std::vector<double>& U, int span, double t, 
   for (int j = 0; j <= p; ++j) d[0][j] = ndu[j][p];
   for (int k = 1; k <= 2; ++k)
     for (int j = 0; j <= p; ++j) d[k][j] = 0;
-  double a[2][4];
+  double a[2][4] = {};  // every entry read is written first; zeroed for the compiler's flow analysis
   for (int r = 0; r <= p; ++r) {
     int s1 = 0, s2 = 1;
     a[0][0] = 1;
