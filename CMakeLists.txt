@@ -59,8 +59,13 @@ if(QMP_BUILD_BSPLINE)
 endif()
 
 # --- command-line tool ---------------------------------------------------------
+# Header-only helpers shared by the tool and the benchmark (option parsing), not installed.
+add_library(qmp_common INTERFACE)
+target_include_directories(qmp_common INTERFACE ${PROJECT_SOURCE_DIR}/src/common)
+
 if(QMP_BUILD_CLI)
   add_subdirectory(src/tool)
+  target_link_libraries(qmp_cli PRIVATE qmp_common)
 endif()
 
 # --- tests ---------------------------------------------------------------------

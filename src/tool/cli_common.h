@@ -5,6 +5,8 @@
 #include <qmp/Partition_recorder.h>
 #include <qmp/partition_quad_mesh.h>
 
+#include <parse_number.h>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/Color.h>
 #include <CGAL/Surface_mesh.h>
@@ -112,10 +114,14 @@ struct Stage_result {
 };
 
 /// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
-double parse_number(const std::string& option, const std::string& text);
+inline double parse_number(const std::string& option, const std::string& text) {
+  return qmp_common::parse_number<Usage_error>(option, text);
+}
 
 /// The integer `text` given to `option`, in [lo, hi]. \throws Usage_error otherwise.
-long parse_integer(const std::string& option, const std::string& text, long lo, long hi);
+inline long parse_integer(const std::string& option, const std::string& text, long lo, long hi) {
+  return qmp_common::parse_integer<Usage_error>(option, text, lo, hi);
+}
 
 /// Reads the partition option at `args[i]` (advancing `i` past its value); false if `args[i]` is
 /// not one. \throws Usage_error for a bad value.

@@ -65,32 +65,6 @@ const char* const partition_options_help =
     "    --smooth-angle P     removal is undone where it would leave a kink above P degrees (default 25)\n"
     "    --no-smoothness      removal: no smoothness criterion\n";
 
-double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(value)) throw Usage_error("option " + option + " needs a number, not '" + text + "'");
-  return value;
-}
-
-long parse_integer(const std::string& option, const std::string& text, long lo, long hi) {
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < lo || value > hi)
-    throw Usage_error("option " + option + " needs an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                      ", not '" + text + "'");
-  return value;
-}
-
 bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options) {
   const std::string& a = args[i];
   auto value = [&]() -> const std::string& {
