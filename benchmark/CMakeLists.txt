@@ -1,12 +1,13 @@
-# Benchmarks (QMP_BUILD_BENCHMARKS=ON; off by default so that the test build stays light).
+# Benchmarks (QMP_BUILD_BENCHMARKS=ON, the default).
 #   qmp_bench        the benchmark executable over mesh suites (README.md in this folder)
 #   qmp_micro_bench  Google Benchmark micro-benchmarks of the tracing engine and path flipping
-# Two translation units only: each CGAL one costs ~30 s and ~1 GB to compile.
+# One CGAL translation unit per executable (each costs ~30 s and ~1 GB to compile): qmp_bench's
+# other units (options, suite, measuring, tables) do not include CGAL.
 find_package(nlohmann_json 3.10 REQUIRED)
 
-add_executable(qmp_bench qmp_bench.cpp)
-target_link_libraries(qmp_bench PRIVATE qmp::qmp nlohmann_json::nlohmann_json)
-target_compile_definitions(qmp_bench PRIVATE QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(qmp_bench qmp_bench.cpp options.cpp suite.cpp run_case.cpp measure.cpp tables.cpp)
+target_link_libraries(qmp_bench PRIVATE qmp::qmp qmp_common nlohmann_json::nlohmann_json)
+set_source_files_properties(options.cpp PROPERTIES COMPILE_DEFINITIONS QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Fitting deviation per method, when the B-spline fitting module is built.
 if(TARGET qmp::bspline)
   target_link_libraries(qmp_bench PRIVATE qmp::bspline)

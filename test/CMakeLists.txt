@@ -4,6 +4,9 @@ file(GLOB QMP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 if(NOT TARGET qmp::bspline)
   list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline")
 endif()
+if(NOT QMP_BUILD_BENCHMARKS)
+  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
+endif()
 add_executable(qmp_tests ${QMP_TEST_SOURCES})
 target_link_libraries(qmp_tests PRIVATE qmp::qmp GTest::gtest GTest::gtest_main)
 if(TARGET qmp::bspline)
@@ -16,6 +19,12 @@ endif()
 target_compile_definitions(qmp_tests PRIVATE
   QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QMP_CLI="$<TARGET_FILE:qmp_cli>")
+# The benchmark's test runs the built qmp_bench (benchmarks are built by default; the target is
+# defined after this folder, which generator expressions and add_dependencies allow).
+if(QMP_BUILD_BENCHMARKS)
+  target_compile_definitions(qmp_tests PRIVATE QMP_BENCH="$<TARGET_FILE:qmp_bench>")
+  add_dependencies(qmp_tests qmp_bench)
+endif()
 include(GoogleTest)
 gtest_discover_tests(qmp_tests DISCOVERY_TIMEOUT 120)
 

@@ -1,0 +1,475 @@
+// One case of qmp_bench (run_case.h). Every method is the library's: `qmp::run_partition_stages()`
+// with the stages of `qmp::Method`, observed by a `qmp::Partition_recorder` (fc with flat path
+// removal, and the removal variant for the paper's N_t2/N_s2). The benchmark adds what the library
+// does not measure: reading step by step, the raw-walk baseline of the MCG trace, the check, peak
+// memory and the fitting deviation.
+#include "run_case.h"
+
+#include "measure.h"
+#include "tables.h"
+
+#include <qmp/IO/read_quad_mesh.h>
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/Partition_recorder.h>
+#include <qmp/generators.h>
+#include <qmp/is_structured_partition.h>
+#include <qmp/partition_quad_mesh.h>
+
+#ifdef QMP_WITH_BSPLINE
+#include <qmp/bspline/deviation.h>
+#include <qmp/bspline/fit_patches.h>
+#include <boost/property_map/function_property_map.hpp>
+#endif
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/OFF.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <map>
+
+#include <malloc.h>
+#include <unistd.h>
+
+namespace qmp_bench {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Graph = qmp::Motorcycle_graph<Mesh>;
+namespace fs = std::filesystem;
+
+// ----------------------------------------------------------------------------------------------
+// reading
+
+void read_timed(const std::string& file, Mesh& mesh, Json& j) {
+  qmp::IO::Read_timings t;
+  qmp::IO::read_quad_mesh(file, mesh, &t);
+  j["read_parse_ms"] = t.parse_ms;
+  j["read_validate_ms"] = t.validate_ms;
+  j["read_build_ms"] = t.build_ms;
+}
+
+std::string refined_file(const Case& c, const Options& o) {
+  if (o.refined_dir.empty())
+    return (fs::temp_directory_path() / ("qmp_bench_" + std::to_string(getpid()) + ".off")).string();
+  std::string base = c.name;
+  for (char& ch : base)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';
+  return (fs::path(o.refined_dir) / (base + ".off")).string();
+}
+
+// The refined mesh is written to an OFF file and read back, so that reading is timed at this size
+// and the refinement's own memory is not counted; with --refined-dir the file is kept and reused.
+void refine_and_reread(const Case& c, const Options& o, Mesh& mesh, Json& j, const Progress& progress) {
+  const std::string file = refined_file(c, o);
+  const bool keep = !o.refined_dir.empty();
+  std::error_code ec;
+  if (!keep || !fs::exists(file, ec)) {
+    progress("refine");
+    const double t0 = now_ms();
+    qmp::refine_quad_mesh(mesh, c.refine);
+    j["refine_ms"] = now_ms() - t0;
+    if (keep) fs::create_directories(o.refined_dir, ec);
+    std::ofstream out(file);
+    out << std::setprecision(17);
+    if (!CGAL::IO::write_OFF(out, mesh) || !out.flush()) throw std::runtime_error("cannot write " + file);
+  }
+  mesh = Mesh();
+  malloc_trim(0);
+  reset_peak_rss();
+  progress("read (refined)");
+  const double t0 = now_ms();
+  try {
+    read_timed(file, mesh, j);
+  } catch (...) {
+    if (!keep) std::remove(file.c_str());
+    throw;
+  }
+  j["read_ms"] = now_ms() - t0;
+  if (!keep) std::remove(file.c_str());
+}
+
+void load(const Case& c, const Options& o, Mesh& mesh, Json& j, const Progress& progress) {
+  progress("read");
+  const double t0 = now_ms();
+  if (c.file.empty()) {
+    if (!qmp::make_example(c.builtin, mesh)) throw std::runtime_error("no built-in mesh '" + c.builtin + "'");
+  } else {
+    read_timed(c.file, mesh, j);
+  }
+  j["read_ms"] = now_ms() - t0;
+  if (c.refine > 0) refine_and_reread(c, o, mesh, j, progress);
+}
+
+// ----------------------------------------------------------------------------------------------
+// the raw-walk baseline of the MCG trace
+
+struct Walk_path {
+  int halfedge, edges;
+};
+
+// The floor of tracing: each path of the MCG walked from its seed along straight(), one edge at a
+// time, touching only `next`, `target` and an edge-owner array; no queue, no events, no checks.
+// Returns a checksum so that the walk cannot be optimised away.
+long long raw_walk(const qmp::internal::Quad_topology& t, const std::vector<Walk_path>& paths, std::vector<int>& owner) {
+  long long sum = 0;
+  const int* next = t.next.data();
+  const int* target = t.target.data();
+  int* own = owner.data();
+  for (std::size_t p = 0; p < paths.size(); ++p) {
+    int h = paths[p].halfedge;
+    for (int k = paths[p].edges; k > 0; --k) {
+      own[h >> 1] = static_cast<int>(p);
+      sum += target[h];
+      h = next[next[h] ^ 1];
+    }
+  }
+  return sum;
+}
+
+struct Walk_times {
+  std::size_t traced_edges = 0;
+  std::vector<double> warm_ms, cold_ms;  // one per repeat
+};
+
+// The walk over the paths the MCG trace just made: warm (repeated for 20 ms) and cold (median of
+// 5 walks, each after evicting the caches, the flush's memory left out of the peak).
+void measure_walk(const Graph& mg, Walk_times& w, Peak_rss& peak_rss) {
+  std::vector<Walk_path> walk;
+  std::size_t edges = 0;
+  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) {
+    walk.push_back({p.first_halfedge, static_cast<int>(p.number_of_edges())});
+    edges += p.number_of_edges();
+  }
+  w.traced_edges = edges;
+  std::vector<int> owner(mg.topology().number_of_edges(), -1);
+  long long sink = raw_walk(mg.topology(), walk, owner);  // warm up
+  int times = 0;
+  const double w0 = now_ms();
+  double elapsed = 0;
+  do {
+    sink += raw_walk(mg.topology(), walk, owner);
+    ++times;
+    elapsed = now_ms() - w0;
+  } while (elapsed < 20 && times < 1000000);
+  w.warm_ms.push_back(elapsed / times);
+  std::vector<double> cold;
+  peak_rss.pause();
+  for (int k = 0; k < 5; ++k) {
+    flush_caches();
+    const double c0 = now_ms();
+    sink += raw_walk(mg.topology(), walk, owner);
+    cold.push_back(now_ms() - c0);
+  }
+  peak_rss.resume();
+  w.cold_ms.push_back(median(cold));
+  if (sink == 42) std::fprintf(stderr, " ");  // keeps the walk
+}
+
+// ----------------------------------------------------------------------------------------------
+// one method
+
+qmp::Method method_of(const std::string& name) {
+  if (name == "mcg") return qmp::Method::mcg;
+  if (name == "sc") return qmp::Method::sc;
+  if (name == "pf") return qmp::Method::pf;
+  return qmp::Method::fc;
+}
+
+/// The key of a stage in the JSON output: the old names of the benchmark, which the paper's columns
+/// and the figures of README.md use. The removal the run keeps is "removal_smooth" (with the
+/// smoothness criterion, N_t3/N_s3); the recorder's variant without it is "removal" (N_t2/N_s2).
+const char* stage_key(qmp::Partition_stage s) {
+  switch (s) {
+    case qmp::Partition_stage::dihedral_angles: return "dihedral";
+    case qmp::Partition_stage::feature_curves: return "features";
+    case qmp::Partition_stage::removal: return "removal_smooth";
+    default: return qmp::to_string(s);
+  }
+}
+
+/// The recorder, plus the progress line and the raw walk right after the MCG trace (between two
+/// stages: not in any stage's time).
+struct Bench_visitor : qmp::Default_partition_visitor {
+  qmp::Partition_recorder& recorder;
+  std::function<void(qmp::Partition_stage, const Graph&)> after;
+
+  void start_stage(qmp::Partition_stage s) { recorder.start_stage(s); }
+  void end_stage(qmp::Partition_stage s, const Graph& mg) {
+    recorder.end_stage(s, mg);
+    after(s, mg);
+  }
+  void flip_applied(const qmp::Flip_step& step) { recorder.flip_applied(step); }
+};
+
+struct Method_run {  // one run of one method
+  std::map<std::string, double> stage_ms;
+  double ms = 0, check_ms = 0, reset_ms = 0;
+};
+
+Json snapshot_json(const qmp::Stage_record& r) {
+  return {{"patches", r.statistics.patches}, {"t_junctions", r.statistics.t_junctions}};
+}
+
+// The counts of the partition `mg` holds after `method`, with what the recorder saw.
+Json method_result(const Graph& mg, const std::string& method, const qmp::Partition_recorder& recorder, const Options& o,
+                   const qmp::Partition_check& check) {
+  Json res;
+  const qmp::Partition_statistics st = mg.statistics();
+  const qmp::Feature_coverage cov = mg.feature_coverage(qmp::parameters::rho(o.rho));
+  res["patches"] = st.patches;
+  res["t_junctions"] = st.t_junctions;
+  res["plus_junctions"] = st.plus_junctions;
+  res["paths"] = st.paths;
+  res["cut_paths"] = st.cut_paths;
+  res["traced_edges"] = st.traced_edges;
+  res["cost"] = mg.cost(qmp::parameters::alpha(o.cost.alpha).epsilon(o.cost.epsilon));
+  res["feature_coverage"] = cov.covered;
+  res["feature_edges"] = cov.feature_edges;
+  res["covered_feature_edges"] = cov.covered_edges;
+  res["valid"] = check.valid;
+  if (!check.valid) res["check_message"] = check.message;
+  if (method == "pf" || method == "fc") {
+    res["flip_iterations"] = mg.last_flip_statistics().iterations;
+    res["flip_candidates_evaluated"] = mg.last_flip_statistics().candidates_evaluated;
+  }
+  if (method == "fc") res["removed_paths"] = mg.last_removal_statistics().removed;
+  Json snapshots = Json::object();
+  if (const qmp::Stage_record* flip = recorder.find(qmp::Partition_stage::flip)) snapshots["flip"] = snapshot_json(*flip);
+  if (recorder.variant()) snapshots["removal"] = snapshot_json(*recorder.variant());
+  if (const qmp::Stage_record* removal = recorder.find(qmp::Partition_stage::removal))
+    snapshots["removal_smooth"] = snapshot_json(*removal);
+  if (!snapshots.empty()) res["snapshots"] = snapshots;
+  return res;
+}
+
+qmp::Partition_check check_labels(const Graph& mg, std::vector<int>& face_patch) {
+  mg.patch_labels(face_patch);
+  std::vector<long long> lab(face_patch.begin(), face_patch.end());
+  std::vector<std::vector<int>> path_vertices;
+  path_vertices.reserve(mg.tracing_state().paths.size());
+  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) path_vertices.push_back(p.vertices);
+  return qmp::internal::check_partition(mg.topology(), lab, &path_vertices);
+}
+
+/// What one run of a method gives: its times, and (on the first repeat) its result and labels.
+struct Method_outcome {
+  Method_run run;
+  Json result;
+  std::vector<int> labels;
+};
+
+Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, const std::string& rep,
+                          const Progress& progress, const std::function<void(const Graph&)>& after_mcg_trace) {
+  Method_outcome out;
+  const bool fc = name == "fc";
+  const auto np = qmp::parameters::method(method_of(name))
+                      .alpha(o.cost.alpha)
+                      .epsilon(o.cost.epsilon)
+                      .rho(o.rho)
+                      .remove_flat_paths(fc);
+  qmp::Partition_recorder recorder(np);
+  recorder.removal_variant(fc);
+  Bench_visitor visitor{{}, recorder, [&](qmp::Partition_stage s, const Graph& g) {
+                          if (name == "mcg" && s == qmp::Partition_stage::trace) after_mcg_trace(g);
+                        }};
+  progress(name + rep);
+  double t0 = now_ms();
+  mg.clear_paths();  // run_partition_stages clears them again: on no paths, nearly free
+  out.run.reset_ms = now_ms() - t0;
+  qmp::run_partition_stages(mg, np.visitor(std::ref(visitor)));
+  for (const qmp::Stage_record& r : recorder.records()) out.run.stage_ms[stage_key(r.stage)] += r.ms;
+  if (recorder.variant()) out.run.stage_ms["removal"] += recorder.variant()->ms;
+  for (const auto& [key, ms] : out.run.stage_ms) out.run.ms += ms;
+  progress(name + ": check" + rep);
+  t0 = now_ms();
+  const qmp::Partition_check check = check_labels(mg, out.labels);
+  out.run.check_ms = now_ms() - t0;
+  out.result = method_result(mg, name, recorder, o, check);
+  return out;
+}
+
+// ----------------------------------------------------------------------------------------------
+// the case: repeats of every method, medians
+
+struct Case_runs {
+  std::vector<double> validate_ms, dihedral_ms;
+  Walk_times walk;
+  std::vector<std::vector<Method_run>> runs;  // per method, per repeat
+  std::vector<Json> results;                  // per method, of the first repeat
+  std::vector<std::vector<int>> labels;
+  bool deterministic = true;
+};
+
+void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& j, Peak_rss& peak_rss,
+                const Progress& progress) {
+  const std::string rep = o.repeat > 1 ? " (run " + std::to_string(r + 1) + " of " + std::to_string(o.repeat) + ")" : "";
+  progress("validate" + rep);
+  double t0 = now_ms();
+  Graph mg(mesh);
+  cr.validate_ms.push_back(now_ms() - t0);
+  progress("dihedral" + rep);
+  t0 = now_ms();
+  mg.dihedral_angles();
+  cr.dihedral_ms.push_back(now_ms() - t0);
+  if (r == 0) {
+    std::size_t ev = 0;
+    for (int v = 0; v < mg.topology().number_of_vertices(); ++v) ev += mg.topology().is_extraordinary(v);
+    j["extraordinary_vertices"] = ev;
+  }
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
+    try {
+      Method_outcome m = run_method(mg, o.methods[mi], o, rep, progress, [&](const Graph& g) { measure_walk(g, cr.walk, peak_rss); });
+      cr.runs[mi].push_back(m.run);
+      if (r == 0) {
+        cr.results[mi] = std::move(m.result);
+        cr.labels[mi] = std::move(m.labels);
+      } else if (cr.results[mi].contains("patches") && (cr.results[mi]["patches"] != m.result["patches"] ||
+                                                        cr.results[mi]["t_junctions"] != m.result["t_junctions"])) {
+        cr.deterministic = false;
+      }
+    } catch (const std::exception& e) {
+      if (r == 0) cr.results[mi] = Json{{"error", e.what()}};
+      cr.runs[mi].push_back(Method_run{});
+    }
+  }
+}
+
+Json method_medians(const Json& result, const std::vector<Method_run>& runs) {
+  Json res = result;
+  if (res.contains("error")) return res;
+  std::vector<double> total, check, reset;
+  std::map<std::string, std::vector<double>> per_stage;
+  for (const Method_run& run : runs) {
+    total.push_back(run.ms);
+    check.push_back(run.check_ms);
+    reset.push_back(run.reset_ms);
+    for (const auto& [name, ms] : run.stage_ms) per_stage[name].push_back(ms);
+  }
+  res["ms"] = median(total);
+  Json stages = Json::object();
+  for (const char* key : {"dihedral", "seeds", "features", "trace", "cut", "flip", "removal", "removal_smooth"})
+    if (per_stage.count(key)) stages[key] = median(per_stage[key]);
+  stages["check"] = median(check);
+  stages["reset"] = median(reset);
+  res["stages_ms"] = stages;
+  return res;
+}
+
+void walk_ratios(const Case_runs& cr, const Json& methods, Json& j) {
+  if (cr.walk.warm_ms.empty()) return;
+  j["traced_edges"] = cr.walk.traced_edges;
+  j["walk_ms"] = median(cr.walk.warm_ms);
+  j["walk_cold_ms"] = median(cr.walk.cold_ms);
+  if (!methods.contains("mcg") || !methods["mcg"].contains("stages_ms") || cr.walk.traced_edges == 0) return;
+  const double trace = methods["mcg"]["stages_ms"]["trace"].get<double>();
+  if (j["walk_ms"].get<double>() > 0) j["trace_walk_ratio"] = trace / j["walk_ms"].get<double>();
+  if (j.contains("trace_walk_ratio") && j["walk_cold_ms"].get<double>() > 0)
+    j["trace_cold_walk_ratio"] = trace / j["walk_cold_ms"].get<double>();
+}
+
+#ifdef QMP_WITH_BSPLINE
+Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o) {
+  try {
+    const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
+        [&lab](Mesh::Face_index f) { return lab[static_cast<std::size_t>(f)]; });
+    const double t0 = now_ms();
+    const std::vector<qmp::bspline::Patch_surface> surfaces = qmp::bspline::fit_patches(mesh, face_patch);
+    const qmp::bspline::Deviation_report d =
+        qmp::bspline::measure_deviation(mesh, surfaces, qmp::bspline::parameters::samples_per_quad(o.fit_samples));
+    std::size_t thin = 0;
+    for (const qmp::bspline::Patch_deviation& p : d.patches) thin += std::min(p.rows, p.cols) <= 2;
+    return {{"max", d.max},           {"rms", d.rms},   {"max_relative", d.max_relative}, {"rms_relative", d.rms_relative},
+            {"thin_patches", thin},   {"samples_per_quad", d.samples_per_quad}, {"ms", now_ms() - t0}};
+  } catch (const std::exception& e) {
+    return {{"error", e.what()}};
+  }
+}
+#endif
+
+void fit_methods(const Mesh& mesh, const Case_runs& cr, const Options& o, Json& methods, const Progress& progress) {
+#ifdef QMP_WITH_BSPLINE
+  if (!o.fit) return;
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
+    Json& res = methods[o.methods[mi]];
+    if (res.contains("error") || !res["valid"].get<bool>()) continue;
+    progress(o.methods[mi] + ": fitting");
+    res["deviation"] = deviation(mesh, cr.labels[mi], o);
+  }
+#else
+  (void)mesh, (void)cr, (void)o, (void)methods, (void)progress;
+#endif
+}
+
+}  // namespace
+
+Progress::Progress(bool on, std::size_t k, std::size_t n, std::string name)
+    : on_(on && isatty(STDERR_FILENO)), k_(k), n_(n), name_(std::move(name)) {}
+
+void Progress::operator()(const std::string& what) const {
+  if (!on_) return;
+  std::fprintf(stderr, "\r\033[Kmesh %zu of %zu: %s: %s", k_, n_, name_.c_str(), what.c_str());
+  std::fflush(stderr);
+}
+
+Json run_case(const Case& c, const Options& o, const Progress& progress) {
+  Json j;
+  j["mesh"] = c.name;
+  if (!c.file.empty()) j["file"] = c.file;
+  j["refine"] = c.refine;
+  j["case"] = c.index;
+  const double rss_start = status_mb("VmRSS");
+  reset_peak_rss();
+  Mesh mesh;
+  try {
+    load(c, o, mesh, j, progress);
+  } catch (const std::exception& e) {
+    j["error"] = e.what();
+    j["peak_rss_mb"] = status_mb("VmHWM");
+    return j;
+  }
+  const double peak_before_pipeline = status_mb("VmHWM");  // reading (for a refined mesh: of the file)
+  malloc_trim(0);
+  const double rss_loaded = status_mb("VmRSS");
+  j["vertices"] = num_vertices(mesh);
+  j["faces"] = num_faces(mesh);
+  j["rss_baseline_mb"] = rss_start;       // the process before the mesh (code, libraries)
+  j["mesh_mb"] = rss_loaded - rss_start;  // the loaded Surface_mesh (RSS growth, after malloc_trim)
+  j["peak_rss_mb"] = nullptr;             // filled below, kept here for the order of the keys
+  j["pipeline_peak_rss_mb"] = nullptr;
+  Peak_rss peak_rss;
+  peak_rss.start();
+  Case_runs cr;
+  cr.runs.resize(o.methods.size());
+  cr.results.resize(o.methods.size());
+  cr.labels.resize(o.methods.size());
+  try {
+    for (int r = 0; r < o.repeat; ++r) run_repeat(mesh, o, r, cr, j, peak_rss, progress);
+  } catch (const std::exception& e) {  // validation
+    j["error"] = e.what();
+    j.erase("pipeline_peak_rss_mb");
+    j["peak_rss_mb"] = status_mb("VmHWM");
+    return j;
+  }
+  const double pipeline_peak = peak_rss.peak();
+  j["validate_ms"] = median(cr.validate_ms);
+  j["dihedral_ms"] = median(cr.dihedral_ms);
+  Json methods = Json::object();
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi) methods[o.methods[mi]] = method_medians(cr.results[mi], cr.runs[mi]);
+  walk_ratios(cr, methods, j);
+  if (!cr.deterministic) j["nondeterministic"] = true;
+  fit_methods(mesh, cr, o, methods, progress);
+  j["methods"] = methods;
+  j["paper"] = paper_values(j);
+  j["pipeline_peak_rss_mb"] = pipeline_peak;
+  j["peak_rss_mb"] = std::max(peak_before_pipeline, peak_rss.peak());  // reading and fitting included
+  return j;
+}
+
+}  // namespace qmp_bench

@@ -1,0 +1,134 @@
+// The benchmark: the tool, the benchmark and the library give the same partition; shards of a
+// suite merge into the table of one run.
+#include "test_support.h"
+
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/generators.h>
+#include <qmp/partition_quad_mesh.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+using namespace qmp_test;
+
+namespace {
+
+std::filesystem::path bench_dir() {
+  const auto d = std::filesystem::temp_directory_path() / ("qmp_bench_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Bench_run {
+  int status;
+  std::string out, err;
+};
+
+Bench_run run_bench(const std::string& arguments) {
+  const auto d = bench_dir();
+  const std::string command = std::string(QMP_BENCH) + " " + arguments + " --quiet >" + (d / "stdout").string() +
+                              " 2>" + (d / "stderr").string();
+  const int raw = std::system(command.c_str());
+  return Bench_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(d / "stdout"), slurp(d / "stderr")};
+}
+
+qmp::Method method_of(const std::string& name) {
+  return name == "mcg" ? qmp::Method::mcg : name == "sc" ? qmp::Method::sc : name == "pf" ? qmp::Method::pf : qmp::Method::fc;
+}
+
+}  // namespace
+
+TEST(Bench, GivesTheLibrarysPartition) {
+  const Bench_run r = run_bench("builtin:bracket --format json --no-fit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["meshes"].size(), 1u);
+  const nlohmann::json& m = doc["meshes"][0];
+  ASSERT_FALSE(m.contains("error")) << m["error"];
+  Mesh mesh;
+  ASSERT_TRUE(qmp::make_example("bracket", mesh));
+  EXPECT_EQ(m["faces"], num_faces(mesh));
+  for (const char* name : {"mcg", "sc", "pf", "fc"}) {
+    SCOPED_TRACE(name);
+    const auto np = qmp::parameters::method(method_of(name)).remove_flat_paths(true);
+    std::vector<std::size_t> patch(num_faces(mesh));
+    const qmp::Partition_statistics s = qmp::partition_quad_mesh(
+        mesh, boost::make_iterator_property_map(patch.begin(), get(CGAL::face_index, mesh)), np);
+    qmp::Motorcycle_graph<Mesh> mg(mesh);
+    qmp::run_partition_stages(mg, np);
+    const nlohmann::json& res = m["methods"][name];
+    EXPECT_EQ(res["patches"], s.patches);
+    EXPECT_EQ(res["t_junctions"], s.t_junctions);
+    EXPECT_EQ(res["plus_junctions"], s.plus_junctions);
+    EXPECT_DOUBLE_EQ(res["cost"].get<double>(), mg.cost());
+    EXPECT_TRUE(res["valid"].get<bool>());
+  }
+  // the paper's columns of fc: N_t3/N_s3 are the result of fc with removal
+  EXPECT_EQ(m["paper"]["N_t3"], m["methods"]["fc"]["t_junctions"]);
+  EXPECT_EQ(m["paper"]["N_s3"], m["methods"]["fc"]["patches"]);
+  EXPECT_FALSE(m["paper"]["N_t2"].is_null());
+}
+
+TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
+  const auto d = bench_dir();
+  const std::string common = "builtin --methods mcg,sc --no-fit --format json";
+  ASSERT_EQ(run_bench(common + " -o " + (d / "all.json").string()).status, 0);
+  ASSERT_EQ(run_bench(common + " --shard 0/2 -o " + (d / "s0.json").string()).status, 0);
+  ASSERT_EQ(run_bench(common + " --shard 1/2 --jobs 2 -o " + (d / "s1.json").string()).status, 0);
+  const Bench_run merged = run_bench("--from-json " + (d / "s1.json").string() + " " + (d / "s0.json").string() +
+                                     " --format json");
+  ASSERT_EQ(merged.status, 0) << merged.err;
+  const nlohmann::json one = nlohmann::json::parse(slurp(d / "all.json")), both = nlohmann::json::parse(merged.out);
+  ASSERT_EQ(one["meshes"].size(), 3u);
+  ASSERT_EQ(both["meshes"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const nlohmann::json &a = one["meshes"][i], &b = both["meshes"][i];
+    EXPECT_EQ(a["mesh"], b["mesh"]);
+    for (const char* method : {"mcg", "sc"})
+      for (const char* field : {"patches", "t_junctions", "plus_junctions", "cut_paths", "cost", "feature_coverage"})
+        EXPECT_EQ(a["methods"][method][field], b["methods"][method][field]) << a["mesh"] << " " << method << " " << field;
+  }
+  // the CSV of the merge has the rows of one run, in its order
+  const Bench_run csv_one = run_bench("--from-json " + (d / "all.json").string() + " --format csv");
+  const Bench_run csv_merged =
+      run_bench("--from-json " + (d / "s0.json").string() + " " + (d / "s1.json").string() + " --format csv");
+  ASSERT_EQ(csv_one.status, 0);
+  ASSERT_EQ(csv_merged.status, 0);
+  auto first_column = [](const std::string& csv) {
+    std::vector<std::string> c;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) c.push_back(line.substr(0, line.find(',')));
+    return c;
+  };
+  EXPECT_EQ(first_column(csv_one.out), first_column(csv_merged.out));
+}
+
+TEST(Bench, MergeRefusesAMeshTwice) {
+  const auto d = bench_dir();
+  ASSERT_EQ(run_bench("builtin:bracket --methods mcg --no-fit --format json -o " + (d / "b.json").string()).status, 0);
+  const Bench_run r = run_bench("--from-json " + (d / "b.json").string() + " " + (d / "b.json").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("builtin:bracket"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another file"), std::string::npos) << r.err;
+}
+
+TEST(Bench, FromJsonOfSomethingElseFailsClearly) {
+  const auto d = bench_dir();
+  std::ofstream(d / "other.json") << "{\"meshes_missing\": 1}";
+  const Bench_run r = run_bench("--from-json " + (d / "other.json").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not a qmp_bench --format json output"), std::string::npos) << r.err;
+}
