@@ -160,7 +160,7 @@ TEST(InputValidation, FaceGraphValidation) {
 }
 
 TEST(InputValidation, ReaderErrorsGiveFileAndLine) {
-  EXPECT_EQ(file_error("/nonexistent/mesh.off"), "/nonexistent/mesh.off: cannot open the file for reading");
+  EXPECT_EQ(file_error("/nonexistent/mesh.off"), "/nonexistent/mesh.off: no such file");
   EXPECT_NE(file_error("mesh.stl").find("unknown format 'stl'"), std::string::npos);
   const std::string truncated = write_temporary("truncated.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n");
   EXPECT_EQ(file_error(truncated), truncated + ":4: the file ends after 2 of the 4 vertices it announces");
@@ -177,6 +177,41 @@ TEST(InputValidation, ReaderErrorsGiveFileAndLine) {
   // OBJ: relative indices, texture and normal references
   const std::string obj = write_temporary("relative.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n");
   EXPECT_EQ(file_error(obj), "(accepted)");
+}
+
+TEST(InputValidation, FoldersAndImpossibleCountsAreInputErrors) {
+  const auto folder = std::filesystem::temp_directory_path() / "qmp_test_folder.off";
+  std::filesystem::create_directories(folder);
+  EXPECT_EQ(file_error(folder.string()), folder.string() + ": is a directory, not a mesh file");
+  // 10^12 vertices: refused from the header's line, nothing allocated
+  const std::string huge = write_temporary("huge.off", "OFF\n1000000000000 1 0\n0 0 0\n");
+  EXPECT_EQ(file_error(huge), huge + ":2: the header announces 1000000000000 vertices and 1 faces, more than a file of " +
+                                  std::to_string(std::filesystem::file_size(huge)) + " bytes can hold");
+  const std::string huge_faces = write_temporary("huge_faces.off", "OFF 4 1000000000000 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
+  EXPECT_NE(file_error(huge_faces).find(huge_faces + ":1: the header announces 4 vertices and 1000000000000 faces"),
+            std::string::npos);
+}
+
+// PLY errors are one line naming the element, and CGAL's own messages do not reach the terminal.
+TEST(InputValidation, PlyErrorsNameTheElement) {
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string good = write_temporary("good.ply", header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  EXPECT_EQ(file_error(good), "(accepted)");
+  const std::string truncated = write_temporary("truncated.ply", header + "0 0 0\n1 0 0\n");
+  testing::internal::CaptureStderr();
+  const std::string message = file_error(truncated);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex 4, face 1)"), std::string::npos) << message;
+  std::string big = header;
+  big.replace(big.find("vertex 4"), 8, "vertex 1000000000000");
+  const std::string huge = write_temporary("huge.ply", big + "0 0 0\n");
+  EXPECT_NE(file_error(huge).find(huge + ":3: PLY element 'vertex' announces 1000000000000 items"), std::string::npos)
+      << file_error(huge);
+  const std::string no_face = write_temporary("no_face.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                                             "property float y\nproperty float z\nend_header\n0 0 0\n");
+  EXPECT_EQ(file_error(no_face), no_face + ": the PLY header has no element 'face'");
 }
 
 // Every file of ../shared/meshes/bad gets its own error, and no mesh.
@@ -198,6 +233,7 @@ TEST(InputValidation, SharedBadMeshes) {
   for (const auto& [file, fragment] : expected) {
     const std::string message = file_error((dir / "bad" / file).string());
     EXPECT_NE(message.find(fragment), std::string::npos) << file << ": " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << file << ": one line: " << message;
   }
   // "N OFF" is read as NOFF
   Mesh m;

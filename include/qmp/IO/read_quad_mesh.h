@@ -16,10 +16,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <charconv>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,39 +41,11 @@ inline Invalid_mesh_error file_error(const std::string& file, std::size_t line, 
   return Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::file, line);
 }
 
-inline std::vector<std::string> tokens(const std::string& line) {
-  std::vector<std::string> result;
-  std::istringstream in(line);
-  for (std::string t; in >> t;) {
-    if (t[0] == '#') break;
-    result.push_back(t);
-  }
-  return result;
-}
-
-// strtod accepts "nan" and "inf": such coordinates are read, and rejected by the validation with
-// the vertex's index, which says more than a parse error would.
-inline bool parse_double(const std::string& t, double& value) {
-  const char* begin = t.c_str();
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(begin, &end);
-  return end != begin && *end == '\0';
-}
-
-inline bool parse_index(const std::string& t, long long& value) {
-  const char* begin = t.c_str();
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtoll(begin, &end, 10);
-  return end != begin && (*end == '\0' || *end == '/') && errno == 0;
-}
-
-// The parsers below split each line in place: a token is a view into the line (no string, no
-// stream per line), numbers are converted with std::from_chars and, when it does not take the whole
-// token (a leading '+', hexadecimal, out of range...), with strtod / strtoll as before, so that
-// what is accepted and the values read are unchanged. On meshes of millions of quads this is
-// several times faster than a std::istringstream per line.
+// The tokenizer splits each line in place: a token is a view into the line (no string, no stream
+// per line), numbers are converted with std::from_chars and, when it does not take the whole token
+// (a leading '+', hexadecimal, out of range...), with strtod / strtoll. strtod accepts "nan" and
+// "inf": such coordinates are read, and rejected by the validation with the vertex's index, which
+// says more than a parse error would.
 struct Token {
   const char* begin;
   const char* end;
@@ -84,7 +60,7 @@ struct Token {
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; }
 
-// The tokens of `line` as `tokens()` gives them: whitespace-separated, up to a token starting with '#'.
+// The tokens of `line`: whitespace-separated, up to a token starting with '#'.
 inline void split_tokens(const std::string& line, std::vector<Token>& result) {
   result.clear();
   const char* p = line.data();
@@ -117,8 +93,23 @@ inline bool parse_index(const Token& t, long long& value) {
   return end != t.begin && (end == t.end || *end == '/') && errno == 0;
 }
 
+// The counts of an OFF header against the size of the file, before anything is allocated: a vertex
+// takes at least 5 bytes ("0 0 0"), a face at least 1 ("0"), so that a header announcing more than
+// the file can hold is an error of its line and not an allocation of that size. (A file that is
+// merely truncated passes, and gets the more precise error where it ends.)
+inline void check_off_counts(const std::string& file, std::size_t line, long long nv, long long nf,
+                             unsigned long long file_size) {
+  const auto v = static_cast<unsigned long long>(nv), f = static_cast<unsigned long long>(nf);
+  if (v > file_size / 5 + 1 || f > file_size + 1 || 5 * v + f > file_size + 1) {
+    std::ostringstream out;
+    out << "the header announces " << nv << " vertices and " << nf << " faces, more than a file of " << file_size
+        << " bytes can hold";
+    throw file_error(file, line, out.str());
+  }
+}
+
 template <typename Point>
-void read_off(std::istream& in, const std::string& file, std::vector<Point>& points,
+void read_off(std::istream& in, const std::string& file, unsigned long long file_size, std::vector<Point>& points,
               std::vector<std::vector<std::size_t>>& polygons) {
   std::string line;
   std::size_t line_number = 0;
@@ -155,6 +146,7 @@ void read_off(std::istream& in, const std::string& file, std::vector<Point>& poi
   long long nv = -1, nf = -1;
   if (counts.size() < 2 || !parse_index(counts[0], nv) || !parse_index(counts[1], nf) || nv < 0 || nf < 0)
     throw file_error(file, line_number, "expected the vertex and face counts, found '" + line + "'");
+  check_off_counts(file, line_number, nv, nf, file_size);
   points.clear();
   polygons.clear();
   points.reserve(static_cast<std::size_t>(nv));
@@ -272,47 +264,149 @@ inline std::string lowercase_extension(const std::string& file) {
 
 }  // namespace internal
 
+/// The time of each step of `read_quad_mesh()`, in milliseconds.
+struct Read_timings {
+  double parse_ms = 0;     ///< the file into a polygon soup
+  double validate_ms = 0;  ///< `validate_quad_soup()`
+  double build_ms = 0;     ///< the soup into the mesh
+};
+
+namespace internal {
+
+inline void check_not_directory(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw file_error(file, 0, "is a directory, not a mesh file");
+}
+
+// The file's size, after the check that gives a missing file its own message.
+inline unsigned long long checked_file_size(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::status(file, ec).type() == std::filesystem::file_type::not_found)
+    throw file_error(file, 0, "no such file");
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  return ec ? 0 : static_cast<unsigned long long>(size);
+}
+
+// An element of a PLY header: its name and count.
+struct Ply_element {
+  std::string name;
+  unsigned long long count = 0;
+};
+
+// The elements of the PLY header of `in` (rewound after). Checked against the file's size, so that
+// a header announcing more than the file holds gives an error naming the element, not an
+// allocation of that size. \throws Invalid_mesh_error for a header without end or count.
+inline std::vector<Ply_element> ply_elements(std::istream& in, const std::string& file, unsigned long long file_size) {
+  std::vector<Ply_element> elements;
+  std::string line;
+  std::size_t line_number = 0;
+  std::vector<Token> t;
+  bool ended = false;
+  while (!ended && std::getline(in, line)) {
+    ++line_number;
+    split_tokens(line, t);
+    if (t.empty()) continue;
+    ended = t[0] == "end_header";
+    if (t[0] != "element") continue;
+    long long count = -1;
+    if (t.size() < 3 || !parse_index(t[2], count) || count < 0)
+      throw file_error(file, line_number, "PLY element without a count: '" + line + "'");
+    elements.push_back({t[1].str(), static_cast<unsigned long long>(count)});
+    if (elements.back().count > file_size)  // every element takes at least one byte
+      throw file_error(file, line_number,
+                       "PLY element '" + elements.back().name + "' announces " + std::to_string(count) +
+                           " items, more than a file of " + std::to_string(file_size) + " bytes can hold");
+  }
+  if (!ended) throw file_error(file, line_number, "the PLY header has no 'end_header'");
+  in.clear();
+  in.seekg(0);
+  return elements;
+}
+
+// CGAL's PLY reader, its messages on std::cerr kept from the terminal: a failure is one line that
+// names the elements the header announces.
+template <typename Point>
+void read_ply(std::istream& in, const std::string& file, unsigned long long file_size, std::vector<Point>& points,
+              std::vector<std::vector<std::size_t>>& polygons) {
+  const std::vector<Ply_element> elements = ply_elements(in, file, file_size);
+  auto has = [&](const char* name) {
+    return std::any_of(elements.begin(), elements.end(), [&](const Ply_element& e) { return e.name == name; });
+  };
+  if (!has("vertex")) throw file_error(file, 0, "the PLY header has no element 'vertex'");
+  if (!has("face")) throw file_error(file, 0, "the PLY header has no element 'face'");
+  points.clear();
+  polygons.clear();
+  std::ostringstream cgal_messages;
+  std::streambuf* const cerr = std::cerr.rdbuf(cgal_messages.rdbuf());
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_PLY(in, points, polygons);
+  } catch (...) {
+    std::cerr.rdbuf(cerr);
+    throw;
+  }
+  std::cerr.rdbuf(cerr);
+  if (ok) return;
+  std::string announced;
+  for (const Ply_element& e : elements) announced += (announced.empty() ? "" : ", ") + e.name + " " + std::to_string(e.count);
+  std::string why = cgal_messages.str();
+  why = why.substr(0, why.find('\n'));
+  throw file_error(file, 0, "cannot read the PLY elements (" + announced + ")" + (why.empty() ? "" : ": " + why) +
+                               "; the file is truncated or malformed");
+}
+
+}  // namespace internal
+
 /// Reads an OFF, OBJ or PLY file (chosen by the extension) into a polygon soup, without checking
 /// it. \throws Invalid_mesh_error (element `file`) when the file cannot be opened or parsed; the
 /// message gives the file, the line and what was expected.
 template <typename Point>
 void read_polygon_soup(const std::string& file, std::vector<Point>& points,
                        std::vector<std::vector<std::size_t>>& polygons) {
+  internal::check_not_directory(file);
   const std::string ext = internal::lowercase_extension(file);
   if (ext != "off" && ext != "obj" && ext != "ply")
     throw internal::file_error(file, 0, "unknown format '" + ext + "': qmp reads .off, .obj and .ply files");
+  const unsigned long long size = internal::checked_file_size(file);
   std::ifstream in(file, ext == "ply" ? std::ios::binary : std::ios::in);
   if (!in) throw internal::file_error(file, 0, "cannot open the file for reading");
-  if (ext == "off") {
-    internal::read_off(in, file, points, polygons);
-  } else if (ext == "obj") {
+  if (ext == "off")
+    internal::read_off(in, file, size, points, polygons);
+  else if (ext == "obj")
     internal::read_obj(in, file, points, polygons);
-  } else {
-    points.clear();
-    polygons.clear();
-    if (!CGAL::IO::read_PLY(in, points, polygons))
-      throw internal::file_error(file, 0, "cannot parse the file as PLY");
-  }
+  else
+    internal::read_ply(in, file, size, points, polygons);
 }
 
 /// Reads `file`, checks it with `validate_quad_soup()` and builds `mesh` from it (cleared first).
 /// Vertices and faces of `mesh` come in the file's order, isolated vertices included, so that the
-/// indices of a `CGAL::Surface_mesh` are those of the file.
+/// indices of a `CGAL::Surface_mesh` are those of the file. With `timings`, the time of each step
+/// is written there.
 /// \throws Invalid_mesh_error for an unreadable file or an invalid mesh; `mesh` is then left empty.
 template <typename PolygonMesh>
-void read_quad_mesh(const std::string& file, PolygonMesh& mesh) {
+void read_quad_mesh(const std::string& file, PolygonMesh& mesh, Read_timings* timings = nullptr) {
   using Point = typename boost::property_traits<
       typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
+  using Clock = std::chrono::steady_clock;
+  auto lap = [t = Clock::now()]() mutable {
+    const Clock::time_point now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+    return ms;
+  };
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
   clear(mesh);
   read_polygon_soup(file, points, polygons);
+  const double parse_ms = lap();
   try {
     validate_quad_soup(points, polygons);
   } catch (const Invalid_mesh_error& e) {
     throw Invalid_mesh_error(file + ": " + e.what(), e.element(), e.index());
   }
+  const double validate_ms = lap();
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  if (timings != nullptr) *timings = Read_timings{parse_ms, validate_ms, lap()};
 }
 
 }  // namespace IO
