@@ -93,19 +93,22 @@ inline bool parse_index(const Token& t, long long& value) {
   return end != t.begin && (end == t.end || *end == '/') && errno == 0;
 }
 
-// The counts of an OFF header against the size of the file, before anything is allocated: a vertex
-// takes at least 5 bytes ("0 0 0"), a face at least 1 ("0"), so that a header announcing more than
-// the file can hold is an error of its line and not an allocation of that size. (A file that is
-// merely truncated passes, and gets the more precise error where it ends.)
+// The counts of an OFF header against the size of the file, before anything is allocated: more
+// vertices or faces than the file has bytes is an error of the header's line, not an allocation of
+// that size. (A file that is merely truncated passes, and gets the more precise error where it
+// ends; `off_reserve` keeps its allocation within what the file can hold.)
 inline void check_off_counts(const std::string& file, std::size_t line, long long nv, long long nf,
                              unsigned long long file_size) {
-  const auto v = static_cast<unsigned long long>(nv), f = static_cast<unsigned long long>(nf);
-  if (v > file_size / 5 + 1 || f > file_size + 1 || 5 * v + f > file_size + 1) {
-    std::ostringstream out;
-    out << "the header announces " << nv << " vertices and " << nf << " faces, more than a file of " << file_size
-        << " bytes can hold";
-    throw file_error(file, line, out.str());
-  }
+  if (static_cast<unsigned long long>(nv) <= file_size && static_cast<unsigned long long>(nf) <= file_size) return;
+  std::ostringstream out;
+  out << "the header announces " << nv << " vertices and " << nf << " faces, more than a file of " << file_size
+      << " bytes can hold";
+  throw file_error(file, line, out.str());
+}
+
+// What to reserve for `count` items of at least `bytes` bytes each in a file of `file_size` bytes.
+inline std::size_t off_reserve(long long count, unsigned long long bytes, unsigned long long file_size) {
+  return static_cast<std::size_t>(std::min<unsigned long long>(static_cast<unsigned long long>(count), file_size / bytes + 1));
 }
 
 template <typename Point>
@@ -149,8 +152,8 @@ void read_off(std::istream& in, const std::string& file, unsigned long long file
   check_off_counts(file, line_number, nv, nf, file_size);
   points.clear();
   polygons.clear();
-  points.reserve(static_cast<std::size_t>(nv));
-  polygons.reserve(static_cast<std::size_t>(nf));
+  points.reserve(off_reserve(nv, 5, file_size));  // "0 0 0"
+  polygons.reserve(off_reserve(nf, 1, file_size));
   for (long long i = 0; i < nv; ++i) {
     if (!next_line()) {
       std::ostringstream out;
