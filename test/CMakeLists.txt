@@ -4,6 +4,9 @@ file(GLOB QMP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 if(NOT TARGET qmp::bspline)
   list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline|test_cad_")
 endif()
+if(NOT QMP_BUILD_BENCHMARKS)
+  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
+endif()
 add_executable(qmp_tests ${QMP_TEST_SOURCES})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 warns of a null argument to memmove inside std::vector's copy assignment, inlined at -O2
@@ -22,6 +25,12 @@ endif()
 target_compile_definitions(qmp_tests PRIVATE
   QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   QMP_CLI="$<TARGET_FILE:qmp_cli>")
+# The benchmark's test runs the built qmp_bench (benchmarks are built by default; the target is
+# defined after this folder, which generator expressions and add_dependencies allow).
+if(QMP_BUILD_BENCHMARKS)
+  target_compile_definitions(qmp_tests PRIVATE QMP_BENCH="$<TARGET_FILE:qmp_bench>")
+  add_dependencies(qmp_tests qmp_bench)
+endif()
 include(GoogleTest)
 gtest_discover_tests(qmp_tests DISCOVERY_TIMEOUT 120)
 

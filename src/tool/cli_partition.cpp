@@ -177,32 +177,6 @@ const char* const partition_options_help =
     "  An option that does nothing with the chosen method (--tau without fc, --smooth-angle with\n"
     "  --no-remove-flat or --no-smoothness, ...) is an error. --opt=value is --opt value.\n";
 
-double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(value)) throw Usage_error("option " + option + " needs a number, not '" + text + "'");
-  return value;
-}
-
-long parse_integer(const std::string& option, const std::string& text, long lo, long hi) {
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || value < lo || value > hi)
-    throw Usage_error("option " + option + " needs an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
-                      ", not '" + text + "'");
-  return value;
-}
-
 namespace {
 
 template <typename Value, typename Angle>
