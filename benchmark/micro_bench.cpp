@@ -204,8 +204,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("raw_walk/" + m).c_str(), raw_walk, m)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("trace_sc/" + m).c_str(), trace_sc, m)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("seeds/" + m).c_str(), seeds, m)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("dihedral_facegraph/" + m).c_str(), dihedral_facegraph, m)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("pf_first_iteration/" + m).c_str(), pf_first_iteration, m)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("dihedral_facegraph/" + m).c_str(), dihedral_facegraph, m)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("pf_first_iteration/" + m).c_str(), pf_first_iteration, m)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("pf_full/" + m).c_str(), pf_full, m)->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);

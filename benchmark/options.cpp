@@ -73,7 +73,8 @@ bool is_mesh_file(const fs::path& p) {
 void add_folder(const fs::path& p, std::vector<Case>& base) {
   std::vector<Case> found;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+  for (auto it = fs::recursive_directory_iterator(p, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
     if (it->is_regular_file() && is_mesh_file(it->path()))
       found.push_back({fs::relative(it->path(), p).generic_string(), it->path().string(), ""});
   std::sort(found.begin(), found.end(), [](const Case& a, const Case& b) { return a.name < b.name; });

@@ -24,8 +24,8 @@ struct Options {
   double rho = 0.4;
   bool fork = true;
   bool progress = true;
-  int jobs = 1;                        ///< meshes run at once (each in its own child)
-  std::size_t shard = 0, shards = 1;   ///< run the cases k with k % shards == shard
+  int jobs = 1;                       ///< meshes run at once (each in its own child)
+  std::size_t shard = 0, shards = 1;  ///< run the cases k with k % shards == shard
   std::string refined_dir;
   std::vector<std::string> from_json;  ///< render (and merge) previous --format json outputs instead of running
   std::string command_line;

@@ -57,7 +57,8 @@ int render_json_files(const Options& o) {
 int run(const Options& o) {
   const std::vector<Case> cases = collect_cases(o);
   if (cases.empty()) {
-    std::fprintf(stderr, "qmp_bench: no mesh in %s%s\n", o.suites.front().c_str(), o.shards > 1 ? " (in this shard)" : "");
+    std::fprintf(stderr, "qmp_bench: no mesh in %s%s\n", o.suites.front().c_str(),
+                 o.shards > 1 ? " (in this shard)" : "");
     return 1;
   }
   const Json doc = json_document(run_suite(cases, o), o);

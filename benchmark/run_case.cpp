@@ -117,7 +117,8 @@ struct Walk_path {
 // The floor of tracing: each path of the MCG walked from its seed along straight(), one edge at a
 // time, touching only `next`, `target` and an edge-owner array; no queue, no events, no checks.
 // Returns a checksum so that the walk cannot be optimised away.
-long long raw_walk(const qmp::internal::Quad_topology& t, const std::vector<Walk_path>& paths, std::vector<int>& owner) {
+long long raw_walk(const qmp::internal::Quad_topology& t, const std::vector<Walk_path>& paths,
+                   std::vector<int>& owner) {
   long long sum = 0;
   const int* next = t.next.data();
   const int* target = t.target.data();
@@ -187,10 +188,14 @@ qmp::Method method_of(const std::string& name) {
 /// smoothness criterion, N_t3/N_s3); the recorder's variant without it is "removal" (N_t2/N_s2).
 const char* stage_key(qmp::Partition_stage s) {
   switch (s) {
-    case qmp::Partition_stage::dihedral_angles: return "dihedral";
-    case qmp::Partition_stage::feature_curves: return "features";
-    case qmp::Partition_stage::removal: return "removal_smooth";
-    default: return qmp::to_string(s);
+    case qmp::Partition_stage::dihedral_angles:
+      return "dihedral";
+    case qmp::Partition_stage::feature_curves:
+      return "features";
+    case qmp::Partition_stage::removal:
+      return "removal_smooth";
+    default:
+      return qmp::to_string(s);
   }
 }
 
@@ -218,8 +223,8 @@ Json snapshot_json(const qmp::Stage_record& r) {
 }
 
 // The counts of the partition `mg` holds after `method`, with what the recorder saw.
-Json method_result(const Graph& mg, const std::string& method, const qmp::Partition_recorder& recorder, const Options& o,
-                   const qmp::Partition_check& check) {
+Json method_result(const Graph& mg, const std::string& method, const qmp::Partition_recorder& recorder,
+                   const Options& o, const qmp::Partition_check& check) {
   Json res;
   const qmp::Partition_statistics st = mg.statistics();
   const qmp::Feature_coverage cov = mg.feature_coverage(qmp::parameters::rho(o.rho));
@@ -241,7 +246,8 @@ Json method_result(const Graph& mg, const std::string& method, const qmp::Partit
   }
   if (method == "fc") res["removed_paths"] = mg.last_removal_statistics().removed;
   Json snapshots = Json::object();
-  if (const qmp::Stage_record* flip = recorder.find(qmp::Partition_stage::flip)) snapshots["flip"] = snapshot_json(*flip);
+  if (const qmp::Stage_record* flip = recorder.find(qmp::Partition_stage::flip))
+    snapshots["flip"] = snapshot_json(*flip);
   if (recorder.variant()) snapshots["removal"] = snapshot_json(*recorder.variant());
   if (const qmp::Stage_record* removal = recorder.find(qmp::Partition_stage::removal))
     snapshots["removal_smooth"] = snapshot_json(*removal);
@@ -309,7 +315,8 @@ struct Case_runs {
 
 void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& j, Peak_rss& peak_rss,
                 const Progress& progress) {
-  const std::string rep = o.repeat > 1 ? " (run " + std::to_string(r + 1) + " of " + std::to_string(o.repeat) + ")" : "";
+  const std::string rep =
+      o.repeat > 1 ? " (run " + std::to_string(r + 1) + " of " + std::to_string(o.repeat) + ")" : "";
   progress("validate" + rep);
   double t0 = now_ms();
   Graph mg(mesh);
@@ -325,7 +332,8 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
   }
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
     try {
-      Method_outcome m = run_method(mg, o.methods[mi], o, rep, progress, [&](const Graph& g) { measure_walk(g, cr.walk, peak_rss); });
+      Method_outcome m =
+          run_method(mg, o.methods[mi], o, rep, progress, [&](const Graph& g) { measure_walk(g, cr.walk, peak_rss); });
       cr.runs[mi].push_back(m.run);
       if (r == 0) {
         cr.results[mi] = std::move(m.result);
@@ -385,8 +393,13 @@ Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o) 
         qmp::bspline::measure_deviation(mesh, surfaces, qmp::bspline::parameters::samples_per_quad(o.fit_samples));
     std::size_t thin = 0;
     for (const qmp::bspline::Patch_deviation& p : d.patches) thin += std::min(p.rows, p.cols) <= 2;
-    return {{"max", d.max},           {"rms", d.rms},   {"max_relative", d.max_relative}, {"rms_relative", d.rms_relative},
-            {"thin_patches", thin},   {"samples_per_quad", d.samples_per_quad}, {"ms", now_ms() - t0}};
+    return {{"max", d.max},
+            {"rms", d.rms},
+            {"max_relative", d.max_relative},
+            {"rms_relative", d.rms_relative},
+            {"thin_patches", thin},
+            {"samples_per_quad", d.samples_per_quad},
+            {"ms", now_ms() - t0}};
   } catch (const std::exception& e) {
     return {{"error", e.what()}};
   }
@@ -461,7 +474,8 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
   j["validate_ms"] = median(cr.validate_ms);
   j["dihedral_ms"] = median(cr.dihedral_ms);
   Json methods = Json::object();
-  for (std::size_t mi = 0; mi < o.methods.size(); ++mi) methods[o.methods[mi]] = method_medians(cr.results[mi], cr.runs[mi]);
+  for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
+    methods[o.methods[mi]] = method_medians(cr.results[mi], cr.runs[mi]);
   walk_ratios(cr, methods, j);
   if (!cr.deterministic) j["nondeterministic"] = true;
   fit_methods(mesh, cr, o, methods, progress);

@@ -57,7 +57,8 @@ Child start_child(const std::vector<Case>& cases, std::size_t index, const Optio
   return child;
 }
 
-// Reads the rest of the child's result (after `text`, what was read of it already) and reaps it: its JSON object, or why it gave none.
+// Reads the rest of the child's result (after `text`, what was read of it already) and reaps it: its JSON object, or
+// why it gave none.
 Json finish_child(const Child& child, const Case& c, std::string text = std::string()) {
   char buffer[65536];
   for (ssize_t n; (n = read(child.fd, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(n));

@@ -94,7 +94,8 @@ inline Soup grid(int nx, int ny, bool closed, Rng& rng, double jitter) {
       const double u = i + uniform(rng, -jitter, jitter), v = j + uniform(rng, -jitter, jitter);
       if (closed) {
         const double a = two_pi * u / nx, b = two_pi * v / ny, R = 3.0, r = 1.0 + wave * std::sin(3 * a);
-        s.points.emplace_back((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b));
+        s.points.emplace_back((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a),
+                              r * std::sin(b));
       } else {
         s.points.emplace_back(u, v, slope * std::abs(u - crease) + wave * std::sin(v));
       }
@@ -110,7 +111,8 @@ inline Soup grid(int nx, int ny, bool closed, Rng& rng, double jitter) {
 // and border vertices are not touched, so the result stays a manifold with the same border.
 inline Soup randomize_polygons(const Soup& in, Rng& rng, double merge_rate, double split_rate) {
   Soup s = in;
-  std::map<std::pair<std::size_t, std::size_t>, std::pair<int, int>> edge_faces;  // (a, b) -> face with a->b, face with b->a
+  std::map<std::pair<std::size_t, std::size_t>, std::pair<int, int>>
+      edge_faces;  // (a, b) -> face with a->b, face with b->a
   for (std::size_t f = 0; f < s.faces.size(); ++f) {
     const auto& fv = s.faces[f];
     for (std::size_t k = 0; k < fv.size(); ++k) {
@@ -135,8 +137,8 @@ inline Soup randomize_polygons(const Soup& in, Rng& rng, double merge_rate, doub
   for (const auto& e : edges) {
     if (uniform(rng, 0, 1) >= merge_rate) continue;
     const auto [f, g] = edge_faces[e];
-    if (face_used[f] || face_used[g] || vertex_used[e.first] || vertex_used[e.second] ||
-        border_vertex.count(e.first) || border_vertex.count(e.second) || valence[e.first] < 4 || valence[e.second] < 4)
+    if (face_used[f] || face_used[g] || vertex_used[e.first] || vertex_used[e.second] || border_vertex.count(e.first) ||
+        border_vertex.count(e.second) || valence[e.first] < 4 || valence[e.second] < 4)
       continue;
     // f has e.first -> e.second; g has e.second -> e.first. The merged polygon: f from e.second
     // round to e.first, then g from e.first (exclusive) round to e.second (exclusive).
@@ -174,11 +176,14 @@ inline Soup random_coarse_component(Rng& rng, bool border) {
   if (!border && kind == 0) {
     Mesh cube;
     const std::vector<std::vector<std::array<int, 3>>> shapes = {
-        {{0, 0, 0}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0}}};
+        {{0, 0, 0}},
+        {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
+        {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0}}};
     qmp::make_polycube(cube, shapes[rng() % shapes.size()], 2);
     base = soup_of(cube);
     for (Point& p : base.points)
-      p = Point(p.x() + uniform(rng, -0.05, 0.05), p.y() + uniform(rng, -0.05, 0.05), p.z() + uniform(rng, -0.05, 0.05));
+      p = Point(p.x() + uniform(rng, -0.05, 0.05), p.y() + uniform(rng, -0.05, 0.05),
+                p.z() + uniform(rng, -0.05, 0.05));
   } else {
     base = grid(4 + static_cast<int>(rng() % 4), 3 + static_cast<int>(rng() % 4), !border, rng, 0.15);
   }
@@ -212,7 +217,8 @@ inline void make_grid_with_extraordinary_vertices(Mesh& m, int nx, int ny, int c
   for (int attempt = 0; attempt < 50 * count && static_cast<int>(chosen.size()) < count; ++attempt) {
     const int lo = border ? 2 : 0;
     if (nx - 2 * lo <= 0 || ny - 2 * lo <= 0) break;
-    const std::array<int, 2> c = {lo + static_cast<int>(rng() % (nx - 2 * lo)), lo + static_cast<int>(rng() % (ny - 2 * lo))};
+    const std::array<int, 2> c = {lo + static_cast<int>(rng() % (nx - 2 * lo)),
+                                  lo + static_cast<int>(rng() % (ny - 2 * lo))};
     bool far = true;
     for (const auto& o : chosen) {
       int dx = std::abs(o[0] - c[0]), dy = std::abs(o[1] - c[1]);

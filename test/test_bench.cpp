@@ -46,7 +46,10 @@ Bench_run run_bench(const std::string& arguments) {
 }
 
 qmp::Method method_of(const std::string& name) {
-  return name == "mcg" ? qmp::Method::mcg : name == "sc" ? qmp::Method::sc : name == "pf" ? qmp::Method::pf : qmp::Method::fc;
+  return name == "mcg"  ? qmp::Method::mcg
+         : name == "sc" ? qmp::Method::sc
+         : name == "pf" ? qmp::Method::pf
+                        : qmp::Method::fc;
 }
 
 }  // namespace
@@ -88,8 +91,8 @@ TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
   ASSERT_EQ(run_bench(common + " -o " + (d / "all.json").string()).status, 0);
   ASSERT_EQ(run_bench(common + " --shard 0/2 -o " + (d / "s0.json").string()).status, 0);
   ASSERT_EQ(run_bench(common + " --shard 1/2 --jobs 2 -o " + (d / "s1.json").string()).status, 0);
-  const Bench_run merged = run_bench("--from-json " + (d / "s1.json").string() + " " + (d / "s0.json").string() +
-                                     " --format json");
+  const Bench_run merged =
+      run_bench("--from-json " + (d / "s1.json").string() + " " + (d / "s0.json").string() + " --format json");
   ASSERT_EQ(merged.status, 0) << merged.err;
   const nlohmann::json one = nlohmann::json::parse(slurp(d / "all.json")), both = nlohmann::json::parse(merged.out);
   ASSERT_EQ(one["meshes"].size(), 3u);
@@ -99,7 +102,8 @@ TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
     EXPECT_EQ(a["mesh"], b["mesh"]);
     for (const char* method : {"mcg", "sc"})
       for (const char* field : {"patches", "t_junctions", "plus_junctions", "cut_paths", "cost", "feature_coverage"})
-        EXPECT_EQ(a["methods"][method][field], b["methods"][method][field]) << a["mesh"] << " " << method << " " << field;
+        EXPECT_EQ(a["methods"][method][field], b["methods"][method][field])
+            << a["mesh"] << " " << method << " " << field;
   }
   // the CSV of the merge has the rows of one run, in its order
   const Bench_run csv_one = run_bench("--from-json " + (d / "all.json").string() + " --format csv");

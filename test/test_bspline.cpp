@@ -48,7 +48,8 @@ Point_3 to_eigen(const Point& p) { return Point_3(p.x(), p.y(), p.z()); }
 
 double bbox_diagonal(const Mesh& m) {
   const CGAL::Bbox_3 b = CGAL::Polygon_mesh_processing::bbox(m);
-  return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) + CGAL::square(b.zmax() - b.zmin()));
+  return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
+                   CGAL::square(b.zmax() - b.zmin()));
 }
 
 struct Partitioned {
@@ -242,11 +243,13 @@ TEST(BsplineFit, OneAndTwoQuadWideStripMeshes) {
     std::vector<std::array<std::size_t, 4>> quads;
     const int m = mn.first, n = mn.second;
     for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= m; ++i) points.emplace_back(std::cos(0.3 * j) * (2 + 0.5 * i), std::sin(0.3 * j) * (2 + 0.5 * i), 0.1 * i * j);
+      for (int i = 0; i <= m; ++i)
+        points.emplace_back(std::cos(0.3 * j) * (2 + 0.5 * i), std::sin(0.3 * j) * (2 + 0.5 * i), 0.1 * i * j);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < m; ++i)
         quads.push_back({static_cast<std::size_t>(j * (m + 1) + i), static_cast<std::size_t>(j * (m + 1) + i + 1),
-                         static_cast<std::size_t>((j + 1) * (m + 1) + i + 1), static_cast<std::size_t>((j + 1) * (m + 1) + i)});
+                         static_cast<std::size_t>((j + 1) * (m + 1) + i + 1),
+                         static_cast<std::size_t>((j + 1) * (m + 1) + i)});
     CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, p.mesh);
     p.patch.assign(num_faces(p.mesh), 0);  // the whole strip is one patch
     const std::vector<Patch_surface> surfaces = qmp::bspline::fit_patches(p.mesh, p.map());
@@ -332,7 +335,8 @@ TEST(BsplineDeviation, BracketIsReportedPerPatch) {
     EXPECT_EQ(d.surface_samples[k].distances.size(), q.samples);
     EXPECT_LE(q.rms, q.max + 1e-15);
     EXPECT_GE(q.rms, 0);
-    EXPECT_NEAR(*std::max_element(d.surface_samples[k].distances.begin(), d.surface_samples[k].distances.end()), q.max, 1e-15);
+    EXPECT_NEAR(*std::max_element(d.surface_samples[k].distances.begin(), d.surface_samples[k].distances.end()), q.max,
+                1e-15);
     max = std::max(max, q.max);
     min_rms = std::min(min_rms, q.rms);
     max_rms = std::max(max_rms, q.rms);
@@ -355,8 +359,9 @@ TEST(BsplineCli, FitWritesReportSurfacesAndSamples) {
   Scratch s("cli");
   ASSERT_EQ(run(std::string(QMP_CLI) + " example bracket -o " + s("bracket.off")), 0);
   // The paper's surfaces (the default is the watertight model: test_cad_watertight.cpp).
-  std::string command = std::string(QMP_CLI) + " fit " + s("bracket.off") + " --surface uniform --samples-per-quad 3 --report " +
-                        s("fit.json") + " --surfaces " + s("s.json") + " --sampled " + s("s.ply");
+  std::string command = std::string(QMP_CLI) + " fit " + s("bracket.off") +
+                        " --surface uniform --samples-per-quad 3 --report " + s("fit.json") + " --surfaces " +
+                        s("s.json") + " --sampled " + s("s.ply");
 #ifdef QMP_WITH_OCCT
   command += " --step " + s("out.step") + " --iges " + s("out.igs");
 #endif
@@ -480,8 +485,8 @@ std::vector<Handle(Geom_BSplineSurface)> bspline_faces(const TopoDS_Shape& shape
 }
 
 // Compares the surfaces read back with the fitted ones at random parameters and at the knots.
-void expect_same_surfaces(const std::vector<Handle(Geom_BSplineSurface)>& read, const std::vector<Patch_surface>& fitted,
-                          double diagonal) {
+void expect_same_surfaces(const std::vector<Handle(Geom_BSplineSurface)>& read,
+                          const std::vector<Patch_surface>& fitted, double diagonal) {
   ASSERT_EQ(read.size(), fitted.size());
   std::mt19937 rng(1);
   double worst = 0;

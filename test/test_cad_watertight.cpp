@@ -47,7 +47,8 @@ namespace {
 
 double diagonal(const Mesh& m) {
   const CGAL::Bbox_3 b = CGAL::Polygon_mesh_processing::bbox(m);
-  return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) + CGAL::square(b.zmax() - b.zmin()));
+  return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
+                   CGAL::square(b.zmax() - b.zmin()));
 }
 
 Point_3 at(const Mesh& m, std::size_t v) {
@@ -119,7 +120,7 @@ void check_layout(const Mesh& m, const std::vector<int>& labels, const qmp::Part
 
 // Interpolation, shared boundaries, G1 at the vertices with a prescribed tangent plane.
 qmp::bspline::Continuity_report check_watertight(const Mesh& m, const std::vector<int>& labels,
-                                                  const qmp::bspline::Watertight_model& model) {
+                                                 const qmp::bspline::Watertight_model& model) {
   const double d = diagonal(m);
   const auto grids = qmp::extract_patch_grids(m, patch_map(m, labels));
   EXPECT_EQ(grids.size(), model.patches.size());
@@ -248,7 +249,8 @@ TEST(CadCurves, CompleteSplineInterpolatesWithEndTangents) {
   // C2 at the inner knots: the second derivative from both sides.
   EXPECT_LT((c.evaluate(1, 2, true) - c.evaluate(1, 2, false)).norm(), 1e-11);
   // Two points: the cubic Hermite segment.
-  const auto h = qmp::bspline::interpolate_curve({Point_3(0, 0, 0), Point_3(1, 0, 0)}, Point_3(1, 0, 0), Point_3(1, 0, 0));
+  const auto h =
+      qmp::bspline::interpolate_curve({Point_3(0, 0, 0), Point_3(1, 0, 0)}, Point_3(1, 0, 0), Point_3(1, 0, 0));
   EXPECT_LT((h.evaluate(0.5) - Point_3(0.5, 0, 0)).norm(), 1e-14);
 }
 
@@ -269,7 +271,8 @@ TEST(CadCurves, BreakJunctionKeepsTheTwoPiecesApart) {
   EXPECT_LT((curve.evaluate(2, 1, true) - Point_3(1, 1, 0)).norm(), 1e-12);
   EXPECT_LT((curve.evaluate(2, 1, false) - Point_3(1, -1, 0)).norm(), 1e-12);
   // The piece after the break is the complete spline of its own data, computed alone.
-  const auto alone = qmp::bspline::interpolate_curve({Point_3(2, 1, 0), Point_3(3, 0, 0)}, Point_3(1, -1, 0), Point_3(1, 0, 0));
+  const auto alone =
+      qmp::bspline::interpolate_curve({Point_3(2, 1, 0), Point_3(3, 0, 0)}, Point_3(1, -1, 0), Point_3(1, 0, 0));
   for (double t = 0; t <= 1; t += 0.125) EXPECT_LT((curve.evaluate(2 + t) - alone.evaluate(t)).norm(), 1e-12);
 }
 
@@ -315,7 +318,8 @@ TEST(CadWatertight, BracketIsWatertightAndTheUniformSurfacesAreNot) {
   const auto uniform = qmp::bspline::fit_patches(m, patch_map(m, labels));
   const auto topology = qmp::bspline::model_topology(m, patch_map(m, labels));
   const auto u = qmp::bspline::measure_continuity(
-      topology, [&](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return uniform[p].surface; }, diagonal(m));
+      topology, [&](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return uniform[p].surface; },
+      diagonal(m));
   EXPECT_GT(u.max_gap_relative, 1e-6);
   check_model_file_round_trip(m, model, true, "bracket", true);
 }
@@ -351,8 +355,8 @@ TEST_P(CadSharedMesh, WatertightModelReadsBackValid) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
-                         ::testing::Values("paper/fandisk.off", "paper/rockerarm.obj", "cad/part_qf.obj", "cad/spool_qf.obj",
-                                           "cad/rotor_qf.obj", "boundary/mech_holes_qf.obj"),
+                         ::testing::Values("paper/fandisk.off", "paper/rockerarm.obj", "cad/part_qf.obj",
+                                           "cad/spool_qf.obj", "cad/rotor_qf.obj", "boundary/mech_holes_qf.obj"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param.substr(0, info.param.find('.'));
                            for (char& c : name)
@@ -365,7 +369,8 @@ TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {
   const std::string qmp = QMP_CLI;
   ASSERT_EQ(std::system((qmp + " example bracket -o " + s("b.off") + " > /dev/null").c_str()), 0);
   ASSERT_EQ(std::system((qmp + " partition " + s("b.off") + " --method fc --remove-flat --layout " + s("l.obj") +
-                         " --report " + s("r.json") + " --quiet").c_str()),
+                         " --report " + s("r.json") + " --quiet")
+                            .c_str()),
             0);
   std::ifstream in(s("r.json"));
   const nlohmann::json r = nlohmann::json::parse(in);
@@ -381,15 +386,21 @@ TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {
   for (std::string line; std::getline(obj, line);) faces += line.rfind("f ", 0) == 0 ? 1 : 0;
   EXPECT_EQ(faces, r["patches"].get<std::size_t>());
   // A failing run leaves no layout behind; a bad --surface is a usage error.
-  EXPECT_NE(std::system((qmp + " partition " + s("missing.off") + " --layout " + s("x.obj") + " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_NE(
+      std::system((qmp + " partition " + s("missing.off") + " --layout " + s("x.obj") + " > /dev/null 2>&1").c_str()),
+      0);
   EXPECT_FALSE(fs::exists(s("x.obj")));
   const int status = std::system((qmp + " fit " + s("b.off") + " --surface nurbs > /dev/null 2>&1").c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2);
-  ASSERT_EQ(std::system((qmp + " fit " + s("b.off") + " --method fc --remove-flat --report " + s("f.json") + " --quiet").c_str()), 0);
+  ASSERT_EQ(
+      std::system(
+          (qmp + " fit " + s("b.off") + " --method fc --remove-flat --report " + s("f.json") + " --quiet").c_str()),
+      0);
   std::ifstream fin(s("f.json"));
   const nlohmann::json f = nlohmann::json::parse(fin);
   EXPECT_LT(f["continuity"]["max_gap_relative"].get<double>(), 1e-12);
-  ASSERT_EQ(std::system((qmp + " fit " + s("b.off") + " --surface uniform --report " + s("u.json") + " --quiet").c_str()), 0);
+  ASSERT_EQ(
+      std::system((qmp + " fit " + s("b.off") + " --surface uniform --report " + s("u.json") + " --quiet").c_str()), 0);
   std::ifstream uin(s("u.json"));
   const nlohmann::json u = nlohmann::json::parse(uin);
   EXPECT_GT(u["continuity"]["max_gap_relative"].get<double>(), 1e-6);

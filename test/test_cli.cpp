@@ -38,8 +38,8 @@ std::string slurp(const std::filesystem::path& p) {
 
 Cli_run run_qmp(const std::string& arguments) {
   const auto d = scratch_dir();
-  const std::string command = std::string(QMP_CLI) + " " + arguments + " >" + (d / "stdout").string() + " 2>" +
-                              (d / "stderr").string();
+  const std::string command =
+      std::string(QMP_CLI) + " " + arguments + " >" + (d / "stdout").string() + " 2>" + (d / "stderr").string();
   const int raw = std::system(command.c_str());
   return Cli_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(d / "stdout"), slurp(d / "stderr")};
 }
@@ -70,7 +70,8 @@ TEST(Cli, PartitionsTheBuiltInExample) {
   for (const auto& p : report["paths"]) {
     EXPECT_EQ(p["seed"], p["vertices"][0]);
     EXPECT_TRUE(p["kind"] == "extraordinary" || p["kind"] == "cut");
-    EXPECT_TRUE(p["end"] == "boundary" || p["end"] == "t_junction" || p["end"] == "collision" || p["end"] == "extraordinary");
+    EXPECT_TRUE(p["end"] == "boundary" || p["end"] == "t_junction" || p["end"] == "collision" ||
+                p["end"] == "extraordinary");
     total += p["cost"].get<double>();
     edges += p["vertices"].size() - 1;
   }
@@ -112,8 +113,8 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   const auto d = scratch_dir();
   const auto off = d / "bracket.off", json = d / "pf.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
-  const Cli_run r =
-      run_qmp("partition " + off.string() + " --method pf --stages --alpha 0.3 --epsilon 0.9 --report " + json.string());
+  const Cli_run r = run_qmp("partition " + off.string() + " --method pf --stages --alpha 0.3 --epsilon 0.9 --report " +
+                            json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(json));
   EXPECT_EQ(report["method"], "pf");
@@ -123,13 +124,15 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   std::vector<std::string> names;
   for (const auto& st : report["stages"]) {
     names.push_back(st["name"]);
-    for (const char* key : {"cost", "patches", "t_junctions", "feature_coverage", "ms"}) EXPECT_TRUE(st.contains(key)) << key;
+    for (const char* key : {"cost", "patches", "t_junctions", "feature_coverage", "ms"})
+      EXPECT_TRUE(st.contains(key)) << key;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"mcg", "sc", "pf"}));
   EXPECT_LE(report["stages"][2]["cost"].get<double>(), report["stages"][1]["cost"].get<double>() + 1e-9);
   EXPECT_NEAR(report["stages"][2]["cost"].get<double>(), report["cost"].get<double>(), 1e-6);
   EXPECT_TRUE(report["path_flipping"].contains("iterations"));
-  EXPECT_GE(report["path_flipping"]["candidates_evaluated"].get<int>(), report["path_flipping"]["iterations"].get<int>());
+  EXPECT_GE(report["path_flipping"]["candidates_evaluated"].get<int>(),
+            report["path_flipping"]["iterations"].get<int>());
   EXPECT_TRUE(report["feature_coverage"].contains("weight"));
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method pf --search sideways").status, 2);
   EXPECT_EQ(run_qmp("partition " + off.string() + " --alpha x").status, 2);
@@ -155,7 +158,8 @@ TEST(Cli, FeatureCurvesAndFlatPathRemoval) {
     const std::string type = c["type"];
     EXPECT_TRUE(kinds.count("feature_" + type)) << type;
   }
-  for (const char* key : {"N_t1", "N_s1", "N_t2", "N_s2", "N_t3", "N_s3", "t_FC_ms", "t_SC_ms", "t_PF_ms", "t_R_ms", "t_T_ms"})
+  for (const char* key :
+       {"N_t1", "N_s1", "N_t2", "N_s2", "N_t3", "N_s3", "t_FC_ms", "t_SC_ms", "t_PF_ms", "t_R_ms", "t_T_ms"})
     EXPECT_TRUE(report["paper_table"].contains(key)) << key;
   EXPECT_EQ(report["paper_table"]["N_s3"], report["patches"]);
   EXPECT_LE(report["paper_table"]["N_s2"].get<int>(), report["paper_table"]["N_s1"].get<int>());
@@ -180,7 +184,8 @@ TEST(Cli, DefaultIsTheFeatureAwareMethodWithoutIntermediateStages) {
     EXPECT_FALSE(st.contains("paths")) << "paths per stage only with --stages";
   }
   EXPECT_EQ(names, (std::vector<std::string>{"fc", "removal"})) << "mcg, sc, pf only with --stages";
-  for (const char* step : {"trace_mcg", "stage_mcg", "removal_variant"}) EXPECT_FALSE(report["timings_ms"].contains(step)) << step;
+  for (const char* step : {"trace_mcg", "stage_mcg", "removal_variant"})
+    EXPECT_FALSE(report["timings_ms"].contains(step)) << step;
   EXPECT_FALSE(report["paper_table"].contains("N_t2")) << "the removal without smoothness runs only with --stages";
   EXPECT_EQ(report["paper_table"]["N_s3"], report["patches"]);
 
@@ -211,9 +216,11 @@ TEST(Cli, ToolAndLibraryGiveTheSamePartition) {
     qmp::IO::read_quad_mesh(input.string(), m);
     for (const char* method : {"mcg", "sc", "pf", "fc"}) {
       const auto json = d / "same.json";
-      ASSERT_EQ(run_qmp("partition " + input.string() + " --quiet --method " + method + " --report " + json.string()).status, 0);
+      ASSERT_EQ(
+          run_qmp("partition " + input.string() + " --quiet --method " + method + " --report " + json.string()).status,
+          0);
       const nlohmann::json report = nlohmann::json::parse(slurp(json));
-      const qmp::Method m_enum = std::string(method) == "mcg" ? qmp::Method::mcg
+      const qmp::Method m_enum = std::string(method) == "mcg"  ? qmp::Method::mcg
                                  : std::string(method) == "sc" ? qmp::Method::sc
                                  : std::string(method) == "pf" ? qmp::Method::pf
                                                                : qmp::Method::fc;
@@ -242,8 +249,8 @@ TEST(Cli, InvalidInputFailsAndWritesNothing) {
   // an output that cannot be written: status 4, and the other output is not left behind either
   const auto good = d / "good.off";
   ASSERT_EQ(run_qmp("example cylinder -o " + good.string()).status, 0);
-  const Cli_run unwritable =
-      run_qmp("partition " + good.string() + " --report " + json.string() + " -o " + (d / "no" / "such" / "dir.ply").string());
+  const Cli_run unwritable = run_qmp("partition " + good.string() + " --report " + json.string() + " -o " +
+                                     (d / "no" / "such" / "dir.ply").string());
   EXPECT_EQ(unwritable.status, 4) << unwritable.err;
   EXPECT_FALSE(std::filesystem::exists(json));
   EXPECT_EQ(run_qmp("partition").status, 2);
@@ -258,9 +265,9 @@ TEST(Cli, SharedBadMeshesFail) {
   const auto dir = shared_meshes();
   if (dir.empty()) GTEST_SKIP() << "../shared/meshes not present";
   const auto d = scratch_dir();
-  for (const char* f : {"triangle_face.off", "nonmanifold_edge.off", "nonmanifold_vertex.off", "flipped_face.off",
-                        "nan_coordinate.off", "index_out_of_range.off", "empty.off", "truncated.off", "not_a_mesh.off",
-                        "one_based_indices.off"}) {
+  for (const char* f :
+       {"triangle_face.off", "nonmanifold_edge.off", "nonmanifold_vertex.off", "flipped_face.off", "nan_coordinate.off",
+        "index_out_of_range.off", "empty.off", "truncated.off", "not_a_mesh.off", "one_based_indices.off"}) {
     const auto out = d / "out.ply";
     const Cli_run r = run_qmp("partition " + (dir / "bad" / f).string() + " -o " + out.string());
     EXPECT_EQ(r.status, 1) << f;
@@ -320,7 +327,8 @@ TEST(Cli, ReadOnlyOutputIsNotReplaced) {
   std::ofstream(kept) << "keep me\n";
   std::filesystem::permissions(kept, std::filesystem::perms::owner_read | std::filesystem::perms::group_read |
                                          std::filesystem::perms::others_read);
-  const Cli_run r = run_qmp("partition " + off.string() + " --report " + kept.string() + " -o " + (d / "a.ply").string());
+  const Cli_run r =
+      run_qmp("partition " + off.string() + " --report " + kept.string() + " -o " + (d / "a.ply").string());
   EXPECT_EQ(r.status, 4) << r.err;
   EXPECT_NE(r.err.find("read-only"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "") << "no summary for a failed run";
@@ -430,9 +438,9 @@ TEST(Cli, OptionsThatDoNothingAndAnglesOutOfRangeAreRefused) {
 // Every status that `qmp --help` lists, and what produces it.
 TEST(Cli, ExitStatusesAreTheDocumentedOnes) {
   const Cli_run help = run_qmp("--help");
-  for (const char* line : {"  0  success", "  1  unreadable or invalid input", "  2  bad command line",
-                           "  3  the computation failed", "  4  an output cannot be written", "  5  out of memory",
-                           "  6  internal error"})
+  for (const char* line :
+       {"  0  success", "  1  unreadable or invalid input", "  2  bad command line", "  3  the computation failed",
+        "  4  an output cannot be written", "  5  out of memory", "  6  internal error"})
     EXPECT_NE(help.out.find(line), std::string::npos) << line;
   EXPECT_NE(help.out.find("qmp fit INPUT"), std::string::npos) << "the Usage block names fit";
 

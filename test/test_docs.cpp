@@ -90,14 +90,16 @@ TEST(Docs, CodeBlocksAreTheCompiledSnippets) {
       if (b.language != "cpp") continue;
       const std::string first = b.text.substr(0, b.text.find('\n'));
       const std::string prefix = "// examples/snippets/";
-      ASSERT_EQ(first.rfind(prefix, 0), 0u) << doc << ":" << b.line << ": a C++ block must be a file of examples/snippets/";
+      ASSERT_EQ(first.rfind(prefix, 0), 0u)
+          << doc << ":" << b.line << ": a C++ block must be a file of examples/snippets/";
       const std::string file = first.substr(3, first.find(' ', 3) - 3);
       EXPECT_EQ(b.text, slurp(source_dir / file)) << doc << ":" << b.line << " differs from " << file;
       used.insert(file);
     }
   }
   for (const auto& entry : fs::directory_iterator(source_dir / "examples" / "snippets"))
-    EXPECT_TRUE(used.count("examples/snippets/" + entry.path().filename().string())) << entry.path() << " is in no document";
+    EXPECT_TRUE(used.count("examples/snippets/" + entry.path().filename().string()))
+        << entry.path() << " is in no document";
 }
 
 TEST(Docs, SnippetsRunAndAgreeWithTheLibrary) {
@@ -184,10 +186,11 @@ TEST(Docs, ReportKeysAreInTheDocumentedOrder) {
   const fs::path dir = fs::temp_directory_path() / ("qmp_docs_report_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   ASSERT_EQ(run(std::string(QMP_CLI) + " example bracket -o " + (dir / "b.off").string() + " >/dev/null"), 0);
-  for (const std::string options : {"--method mcg", "--method pf", "", "--stages", "--no-smoothness", "--no-remove-flat"}) {
+  for (const std::string options :
+       {"--method mcg", "--method pf", "", "--stages", "--no-smoothness", "--no-remove-flat"}) {
     const fs::path json = dir / "r.json";
-    ASSERT_EQ(run(std::string(QMP_CLI) + " partition " + (dir / "b.off").string() + " --quiet " + options + " --report " +
-                  json.string()),
+    ASSERT_EQ(run(std::string(QMP_CLI) + " partition " + (dir / "b.off").string() + " --quiet " + options +
+                  " --report " + json.string()),
               0);
     std::ifstream in(json);
     const nlohmann::ordered_json report = nlohmann::ordered_json::parse(in);

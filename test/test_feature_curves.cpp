@@ -27,7 +27,8 @@ template <typename MG>
     for (std::size_t k = 1; k < c.vertices.size(); ++k) {
       const int h = mg.topology().halfedge(c.vertices[k - 1], c.vertices[k]);
       if (mg.tracing_state().edge_path[h >> 1] == -1)
-        return ::testing::AssertionFailure() << "curve edge (" << c.vertices[k - 1] << ", " << c.vertices[k] << ") is on no path";
+        return ::testing::AssertionFailure()
+               << "curve edge (" << c.vertices[k - 1] << ", " << c.vertices[k] << ") is on no path";
     }
   return ::testing::AssertionSuccess();
 }
@@ -42,10 +43,14 @@ Mesh square_torus(int around, int s) {
     const int side = j / s, t = j % s;
     const double f = double(t) / s;
     switch (side) {
-      case 0: return std::make_pair(2.0 + f, -0.5);
-      case 1: return std::make_pair(3.0, -0.5 + f);
-      case 2: return std::make_pair(3.0 - f, 0.5);
-      default: return std::make_pair(2.0, 0.5 - f);
+      case 0:
+        return std::make_pair(2.0 + f, -0.5);
+      case 1:
+        return std::make_pair(3.0, -0.5 + f);
+      case 2:
+        return std::make_pair(3.0 - f, 0.5);
+      default:
+        return std::make_pair(2.0, 0.5 - f);
     }
   };
   for (int i = 0; i < around; ++i)
@@ -54,7 +59,9 @@ Mesh square_torus(int around, int s) {
       const auto [r, z] = corner(j);
       points.emplace_back(r * std::cos(a), r * std::sin(a), z);
     }
-  auto id = [&](int i, int j) { return static_cast<std::size_t>(((i + around) % around) * profile + (j + profile) % profile); };
+  auto id = [&](int i, int j) {
+    return static_cast<std::size_t>(((i + around) % around) * profile + (j + profile) % profile);
+  };
   for (int i = 0; i < around; ++i)
     for (int j = 0; j < profile; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   Mesh m;
@@ -206,7 +213,8 @@ TEST(FlatPathRemoval, NeverLeavesAnInvalidPartition) {
   qmp::make_polycube(meshes[1], {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 4);
   meshes[2] = square_torus(16, 2);
   if (!shared_meshes().empty())
-    for (const char* f : {"paper/fandisk.off", "paper/drillhole.off", "cad/part_qf.obj", "boundary/mech_holes_qf.obj"}) {
+    for (const char* f :
+         {"paper/fandisk.off", "paper/drillhole.off", "cad/part_qf.obj", "boundary/mech_holes_qf.obj"}) {
       meshes.emplace_back();
       qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
     }

@@ -116,7 +116,8 @@ TEST(InputValidation, SoupErrorsNameTheElement) {
     p.emplace_back(std::cos(a) * (3 + std::cos(a / 2)), std::sin(a) * (3 + std::cos(a / 2)), std::sin(a / 2));
     p.emplace_back(std::cos(a) * (3 - std::cos(a / 2)), std::sin(a) * (3 - std::cos(a / 2)), -std::sin(a / 2));
   }
-  for (std::size_t i = 0; i + 1 < static_cast<std::size_t>(n); ++i) q.push_back({2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1});
+  for (std::size_t i = 0; i + 1 < static_cast<std::size_t>(n); ++i)
+    q.push_back({2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1});
   q.push_back({2 * (n - 1), 1, 0, 2 * (n - 1) + 1});  // the twist
   EXPECT_NE(soup_error(p, q).find("cannot be oriented"), std::string::npos) << soup_error(p, q);
 }
@@ -126,7 +127,8 @@ TEST(InputValidation, BordersComponentsAndIsolatedVerticesAreValid) {
   Soup q = grid_quads();
   const std::size_t offset = p.size();
   for (const Point& x : grid_points()) p.emplace_back(x.x() + 10, x.y(), x.z());
-  for (const auto& quad : grid_quads()) q.push_back({quad[0] + offset, quad[1] + offset, quad[2] + offset, quad[3] + offset});
+  for (const auto& quad : grid_quads())
+    q.push_back({quad[0] + offset, quad[1] + offset, quad[2] + offset, quad[3] + offset});
   p.emplace_back(100, 100, 100);  // isolated
   EXPECT_EQ(soup_error(p, q), "(accepted)");
   Mesh m;
@@ -171,11 +173,12 @@ TEST(InputValidation, ReaderErrorsGiveFileAndLine) {
   const std::string triangle = write_temporary("triangle.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_EQ(file_error(triangle), triangle + ": face 0 has 3 vertices; qmp needs a pure quad mesh");
   // faces spread over several lines, comments, the "N OFF" header some tools write
-  const std::string spread =
-      write_temporary("spread.off", "N OFF # comment\n4 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0\n1 2\n3\n");
+  const std::string spread = write_temporary(
+      "spread.off", "N OFF # comment\n4 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n4 0\n1 2\n3\n");
   EXPECT_EQ(file_error(spread), "(accepted)");
   // OBJ: relative indices, texture and normal references
-  const std::string obj = write_temporary("relative.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n");
+  const std::string obj =
+      write_temporary("relative.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf -4/1 -3/1 -2/1 -1/1\n");
   EXPECT_EQ(file_error(obj), "(accepted)");
 }
 
@@ -185,17 +188,20 @@ TEST(InputValidation, FoldersAndImpossibleCountsAreInputErrors) {
   EXPECT_EQ(file_error(folder.string()), folder.string() + ": is a directory, not a mesh file");
   // 10^12 vertices: refused from the header's line, nothing allocated
   const std::string huge = write_temporary("huge.off", "OFF\n1000000000000 1 0\n0 0 0\n");
-  EXPECT_EQ(file_error(huge), huge + ":2: the header announces 1000000000000 vertices and 1 faces, more than a file of " +
+  EXPECT_EQ(file_error(huge), huge +
+                                  ":2: the header announces 1000000000000 vertices and 1 faces, more than a file of " +
                                   std::to_string(std::filesystem::file_size(huge)) + " bytes can hold");
-  const std::string huge_faces = write_temporary("huge_faces.off", "OFF 4 1000000000000 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
+  const std::string huge_faces =
+      write_temporary("huge_faces.off", "OFF 4 1000000000000 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n");
   EXPECT_NE(file_error(huge_faces).find(huge_faces + ":1: the header announces 4 vertices and 1000000000000 faces"),
             std::string::npos);
 }
 
 // PLY errors are one line naming the element, and CGAL's own messages do not reach the terminal.
 TEST(InputValidation, PlyErrorsNameTheElement) {
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
   const std::string good = write_temporary("good.ply", header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   EXPECT_EQ(file_error(good), "(accepted)");
   const std::string truncated = write_temporary("truncated.ply", header + "0 0 0\n1 0 0\n");
@@ -203,14 +209,16 @@ TEST(InputValidation, PlyErrorsNameTheElement) {
   const std::string message = file_error(truncated);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex 4, face 1)"), std::string::npos) << message;
+  EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex 4, face 1)"), std::string::npos)
+      << message;
   std::string big = header;
   big.replace(big.find("vertex 4"), 8, "vertex 1000000000000");
   const std::string huge = write_temporary("huge.ply", big + "0 0 0\n");
   EXPECT_NE(file_error(huge).find(huge + ":3: PLY element 'vertex' announces 1000000000000 items"), std::string::npos)
       << file_error(huge);
-  const std::string no_face = write_temporary("no_face.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-                                                             "property float y\nproperty float z\nend_header\n0 0 0\n");
+  const std::string no_face = write_temporary("no_face.ply",
+                                              "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                              "property float y\nproperty float z\nend_header\n0 0 0\n");
   EXPECT_EQ(file_error(no_face), no_face + ": the PLY header has no element 'face'");
 }
 

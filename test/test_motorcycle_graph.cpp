@@ -7,10 +7,10 @@
 #include <qmp/generators.h>
 #include <qmp/partition_quad_mesh.h>
 
-#include <CGAL/Polyhedron_3.h>
-#include <CGAL/boost/graph/graph_traits_Polyhedron_3.h>
-#include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/Aff_transformation_3.h>
+#include <CGAL/Polyhedron_3.h>
+#include <CGAL/boost/graph/copy_face_graph.h>
+#include <CGAL/boost/graph/graph_traits_Polyhedron_3.h>
 
 #include <algorithm>
 #include <numeric>
@@ -305,8 +305,8 @@ TEST(MotorcycleGraph, OneCallFunctionWritesTheCallersMaps) {
   qmp::make_bracket(m);
   auto patch = m.add_property_map<Mesh::Face_index, std::size_t>("f:patch", 0).first;
   auto constrained = m.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
-  const qmp::Partition_statistics s =
-      qmp::partition_quad_mesh(m, patch, qmp::parameters::method(qmp::Method::mcg).edge_is_constrained_map(constrained));
+  const qmp::Partition_statistics s = qmp::partition_quad_mesh(
+      m, patch, qmp::parameters::method(qmp::Method::mcg).edge_is_constrained_map(constrained));
   EXPECT_TRUE(qmp::is_structured_partition(m, patch));
   std::size_t max_patch = 0, constrained_edges = 0;
   for (Mesh::Face_index f : m.faces()) max_patch = std::max(max_patch, patch[f]);

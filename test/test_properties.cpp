@@ -135,7 +135,8 @@ TEST(Properties, EveryMethodGivesAStructuredPartitionOfRandomMeshes) {
   const std::vector<Named_mesh> meshes = random_meshes(kScale, true);
   std::size_t quads = 0, extraordinary = 0;
   for (const Named_mesh& m : meshes) {
-    EXPECT_EQ(qmp_fuzz::internal::partition_all(const_cast<Mesh&>(m.mesh)), "") << m.name << ", " << num_faces(m.mesh) << " quads";
+    EXPECT_EQ(qmp_fuzz::internal::partition_all(const_cast<Mesh&>(m.mesh)), "")
+        << m.name << ", " << num_faces(m.mesh) << " quads";
     quads += num_faces(m.mesh);
     extraordinary += run(m.mesh, methods()[0]).stats.extraordinary_vertices;
   }
@@ -285,7 +286,8 @@ TEST(Properties, TwoPartitionsInTwoThreadsGiveTheResultsOfOneAfterTheOther) {
     for (int k = 0; k < repeat; ++k)
       for (const auto& c : methods()) {
         results.push_back(run(m, c));
-        auto patch = const_cast<Mesh&>(m).add_property_map<Mesh::Face_index, int>("f:p" + std::to_string(k) + c.name, -1).first;
+        auto patch =
+            const_cast<Mesh&>(m).add_property_map<Mesh::Face_index, int>("f:p" + std::to_string(k) + c.name, -1).first;
         qmp::partition_quad_mesh(m, patch, qmp::parameters::method(c.method).remove_flat_paths(c.remove_flat));
         Result one_call;
         for (Mesh::Face_index f : m.faces()) one_call.labels.push_back(patch[f]);

@@ -71,7 +71,8 @@ TEST_P(SharedMesh, FeatureCurvesAndFlatPathRemovalAreStructuredPartitions) {
 
 INSTANTIATE_TEST_SUITE_P(Meshes, SharedMesh, ::testing::ValuesIn(shared_mesh_files()),
                          [](const ::testing::TestParamInfo<std::filesystem::path>& info) {
-                           std::string name = info.param.parent_path().filename().string() + "_" + info.param.stem().string();
+                           std::string name =
+                               info.param.parent_path().filename().string() + "_" + info.param.stem().string();
                            for (char& c : name)
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;

@@ -157,7 +157,8 @@ TEST(PathFlipping, TJunctionFlipLetsTheBlockedPathThrough) {
   const auto& paths = mg.tracing_state().paths;
   int down = -1;
   for (std::size_t i = 0; i < paths.size(); ++i)
-    if (mg.point(paths[i].vertices[0]) == Point(1, 2, 0) && mg.point(paths[i].last()) == Point(1, 0, 0)) down = static_cast<int>(i);
+    if (mg.point(paths[i].vertices[0]) == Point(1, 2, 0) && mg.point(paths[i].last()) == Point(1, 0, 0))
+      down = static_cast<int>(i);
   ASSERT_NE(down, -1);
   ASSERT_EQ(mg.point(paths[down].vertices[k]), Point(1, 1, 0));
   EXPECT_FALSE(mg.flip(down, 0)) << "the seed vertex is no PF position";
@@ -185,7 +186,8 @@ TEST(PathFlipping, CoincidentJunctionsAtTheEndVertex) {
   mg.trace();
   const auto before = path_vertex_lists(mg.tracing_state());
   std::map<int, std::vector<int>> ending;
-  for (std::size_t i = 0; i < mg.number_of_paths(); ++i) ending[mg.tracing_state().paths[i].last()].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < mg.number_of_paths(); ++i)
+    ending[mg.tracing_state().paths[i].last()].push_back(static_cast<int>(i));
   int coincident = 0;
   for (const auto& [v, ps] : ending) {
     if (ps.size() != 3 || mg.topology().is_extraordinary(v)) continue;
@@ -195,8 +197,10 @@ TEST(PathFlipping, CoincidentJunctionsAtTheEndVertex) {
       copy.add_extraordinary_seeds();
       copy.trace();
       const auto& r = copy.tracing_state().paths[p];
-      if (copy.flip(p, r.vertices.size() - 1)) EXPECT_TRUE(is_valid(copy, m));
-      else EXPECT_EQ(path_vertex_lists(copy.tracing_state()), before) << "a refused flip changes nothing";
+      if (copy.flip(p, r.vertices.size() - 1))
+        EXPECT_TRUE(is_valid(copy, m));
+      else
+        EXPECT_EQ(path_vertex_lists(copy.tracing_state()), before) << "a refused flip changes nothing";
     }
     // the crossing particle: the one whose seed is extraordinary of valence 5
     for (int p : ps) {

@@ -8,8 +8,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <boost/property_map/function_property_map.hpp>
 #include <gtest/gtest.h>
+#include <boost/property_map/function_property_map.hpp>
 
 #include <array>
 #include <filesystem>

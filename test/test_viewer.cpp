@@ -38,7 +38,8 @@ int run(const std::string& command) {
 
 int run_qmp(const std::string& arguments) {
   const auto d = scratch();
-  return run(std::string(QMP_CLI) + " " + arguments + " >" + (d / "qmp.out").string() + " 2>" + (d / "qmp.err").string());
+  return run(std::string(QMP_CLI) + " " + arguments + " >" + (d / "qmp.out").string() + " 2>" +
+             (d / "qmp.err").string());
 }
 
 std::string chromium() {
@@ -50,7 +51,7 @@ std::string chromium() {
 struct Page_run {
   bool started = false;  // Chromium ran and printed a document
   std::string dom, log;
-  Json status;           // #qmp-status, or null
+  Json status;  // #qmp-status, or null
 };
 
 // Opens `page` (with the address fragment `fragment`) headless and returns the dumped DOM.
@@ -60,13 +61,15 @@ Page_run open_page(const std::filesystem::path& page, const std::string& fragmen
   if (browser.empty()) return r;
   const auto d = scratch();
   const auto profile = d / ("profile-" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  const std::string command = "timeout 120 " + browser +
-                              " --headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader"
-                              " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
-                              " --disable-sync --user-data-dir=" + profile.string() +
-                              " --enable-logging=stderr --v=0 --window-size=800,560 --virtual-time-budget=3000"
-                              " --dump-dom 'file://" + page.string() + "#" + fragment + "' >" + (d / "dom.html").string() +
-                              " 2>" + (d / "chromium.log").string();
+  const std::string command =
+      "timeout 120 " + browser +
+      " --headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader"
+      " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
+      " --disable-sync --user-data-dir=" +
+      profile.string() +
+      " --enable-logging=stderr --v=0 --window-size=800,560 --virtual-time-budget=3000"
+      " --dump-dom 'file://" +
+      page.string() + "#" + fragment + "' >" + (d / "dom.html").string() + " 2>" + (d / "chromium.log").string();
   run(command);
   std::filesystem::remove_all(profile);
   r.dom = slurp(d / "dom.html");
@@ -93,8 +96,8 @@ std::vector<std::string> console_errors(const std::string& log) {
   return out;
 }
 
-#define SKIP_WITHOUT_CHROMIUM(r)                                                                          \
-  if (!(r).started)                                                                                       \
+#define SKIP_WITHOUT_CHROMIUM(r) \
+  if (!(r).started)              \
   GTEST_SKIP() << "Chromium could not be started headless (Debian: apt-get install chromium); log:\n" << (r).log
 
 // Checks a page's status: rendered without error, not blank, the largest patches' colours seen.
@@ -122,7 +125,8 @@ TEST(Viewer, PartitionPageRendersThePatches) {
   const auto d = scratch();
   const auto off = d / "bracket.off", page = d / "bracket.html", report = d / "bracket.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
-  ASSERT_EQ(run_qmp("partition " + off.string() + " --method fc --report " + report.string() + " --html " + page.string()), 0)
+  ASSERT_EQ(
+      run_qmp("partition " + off.string() + " --method fc --report " + report.string() + " --html " + page.string()), 0)
       << slurp(d / "qmp.err");
   const std::string html = slurp(page);
   ASSERT_FALSE(html.empty());
@@ -161,7 +165,8 @@ TEST(Viewer, SwitchesBetweenStages) {
   }
   const auto report = d / "stages.json", page = d / "stages.html";
   std::ofstream(report) << multi.dump();
-  ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0) << slurp(d / "qmp.err");
+  ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0)
+      << slurp(d / "qmp.err");
 
   const Page_run mcg = open_page(page, "selftest&stage=mcg");
   SKIP_WITHOUT_CHROMIUM(mcg);

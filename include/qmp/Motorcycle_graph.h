@@ -38,9 +38,9 @@
 #include <qmp/speed_control.h>
 #include <qmp/validate_quad_mesh.h>
 
+#include <CGAL/Kernel_traits.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
-#include <CGAL/Kernel_traits.h>
 
 #include <algorithm>
 #include <cmath>
@@ -63,9 +63,9 @@ struct Partition_statistics {
 
 /// How much of the feature weight the paths follow: feature edges are those with theta > rho.
 struct Feature_coverage {
-  double covered = 0;                ///< sum of theta over feature edges on paths / over all feature edges
-  std::size_t feature_edges = 0;     ///< number of feature edges
-  std::size_t covered_edges = 0;     ///< number of feature edges on paths
+  double covered = 0;             ///< sum of theta over feature edges on paths / over all feature edges
+  std::size_t feature_edges = 0;  ///< number of feature edges
+  std::size_t covered_edges = 0;  ///< number of feature edges on paths
 };
 
 /// \tparam FaceGraph a model of `FaceGraph` (e.g. `CGAL::Surface_mesh`, `CGAL::Polyhedron_3`)
@@ -73,8 +73,8 @@ struct Feature_coverage {
 /// \tparam GeomTraits a model of `Kernel` (default: the kernel of the point type)
 template <typename FaceGraph,
           typename VertexPointMap = typename boost::property_map<FaceGraph, CGAL::vertex_point_t>::const_type,
-          typename GeomTraits = typename CGAL::Kernel_traits<
-              typename boost::property_traits<VertexPointMap>::value_type>::Kernel>
+          typename GeomTraits =
+              typename CGAL::Kernel_traits<typename boost::property_traits<VertexPointMap>::value_type>::Kernel>
 class Motorcycle_graph {
  public:
   using Graph_traits = boost::graph_traits<FaceGraph>;
@@ -172,9 +172,8 @@ class Motorcycle_graph {
   }
   template <typename EdgeSpeedMap>
   void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
-    travel_time_ = internal::mapped_travel_times(edge_lengths(), [&](int e) {
-      return static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_)));
-    });
+    travel_time_ = internal::mapped_travel_times(
+        edge_lengths(), [&](int e) { return static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_))); });
     run_engine(internal::Time_table_speed{&travel_time_});
   }
 
@@ -183,9 +182,10 @@ class Motorcycle_graph {
   /// after `add_extraordinary_seeds()` (or instead of it) and before `trace()`. Returns the curves.
   ///
   /// \cgalNamedParamsBegin
-  ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians), default 0.4 \cgalParamNEnd
-  ///   \cgalParamNBegin{tau} curves of fewer edges are discarded, `std::size_t`, default 15 \cgalParamNEnd
-  ///   \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true` \cgalParamNEnd
+  ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians), default 0.4
+  ///   \cgalParamNEnd \cgalParamNBegin{tau} curves of fewer edges are discarded, `std::size_t`, default 15
+  ///   \cgalParamNEnd \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true`
+  ///   \cgalParamNEnd
   /// \cgalNamedParamsEnd
   template <typename NamedParameters = parameters::Default_named_parameters>
   std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
@@ -267,14 +267,16 @@ class Motorcycle_graph {
   ///   \cgalParamNBegin{alpha, epsilon} the path cost (see `path_cost()`) \cgalParamNEnd
   ///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
   ///   \cgalParamNBegin{random_seed} the seed of the random search, `unsigned`, default 0 \cgalParamNEnd
-  ///   \cgalParamNBegin{number_of_iterations} the most operations applied, `std::size_t`, default unbounded \cgalParamNEnd
+  ///   \cgalParamNBegin{number_of_iterations} the most operations applied, `std::size_t`, default unbounded
+  ///   \cgalParamNEnd
   /// \cgalNamedParamsEnd
   template <typename NamedParameters = parameters::Default_named_parameters, typename OnFlip = internal::Ignore_flips>
-  Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(), const OnFlip& on_flip = OnFlip()) {
+  Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(),
+                             const OnFlip& on_flip = OnFlip()) {
     const internal::Flip_parameters options = internal::Flip_parameters::from(np);
     const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
-      internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
-          topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
+      internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(topology_, state_, dihedral_angles(),
+                                                                                speed, Seed_order{this}, options.cost);
       return flipper.run(options, on_flip);
     });
     drop_empty_paths();
@@ -380,7 +382,8 @@ class Motorcycle_graph {
 
   /// theta(e) of every edge, by edge index (computed on first use; see dihedral_angles.h).
   const std::vector<double>& dihedral_angles() const {
-    if (theta_.empty() && topology_.number_of_edges() > 0) theta_ = internal::dihedral_angles(topology_, points_, traits_);
+    if (theta_.empty() && topology_.number_of_edges() > 0)
+      theta_ = internal::dihedral_angles(topology_, points_, traits_);
     return theta_;
   }
 
@@ -443,7 +446,8 @@ class Motorcycle_graph {
       auto cmp = mg->traits_.compare_xyz_3_object();
       CGAL::Comparison_result c = cmp(mg->points_[pa.seed()], mg->points_[pb.seed()]);
       if (c == CGAL::EQUAL)
-        c = cmp(mg->points_[mg->topology_.target[pa.first_halfedge]], mg->points_[mg->topology_.target[pb.first_halfedge]]);
+        c = cmp(mg->points_[mg->topology_.target[pa.first_halfedge]],
+                mg->points_[mg->topology_.target[pb.first_halfedge]]);
       return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
     }
   };
@@ -452,7 +456,8 @@ class Motorcycle_graph {
   void run_engine(const SpeedPolicy& speed) {
     const Seed_order seed_order{this};
     internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
-    for (const internal::Pending_particle& p : pending_) engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
+    for (const internal::Pending_particle& p : pending_)
+      engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
     pending_.clear();
     engine.run();
     drop_empty_paths();
@@ -499,7 +504,7 @@ class Motorcycle_graph {
   std::vector<Point_3> points_;
   std::vector<internal::Pending_particle> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
-  std::vector<double> travel_time_;    // per edge, of the last trace; empty for Constant_speed
+  std::vector<double> travel_time_;     // per edge, of the last trace; empty for Constant_speed
   mutable std::vector<double> theta_;   // dihedral angles, on first use
   mutable std::vector<double> length_;  // edge lengths, on first use
   std::vector<internal::Feature_curve_record> feature_curves_;

@@ -123,7 +123,8 @@ class Partition_recorder : public Default_partition_visitor {
     const auto& paths = mg.tracing_state().paths;
     r.paths.reserve(paths.size());
     for (std::size_t i = 0; i < paths.size(); ++i) {
-      Path_snapshot p{{paths[i].vertices.begin(), paths[i].vertices.end()}, paths[i].kind, paths[i].end, mg.path_cost(i, np)};
+      Path_snapshot p{
+          {paths[i].vertices.begin(), paths[i].vertices.end()}, paths[i].kind, paths[i].end, mg.path_cost(i, np)};
       r.paths.push_back(std::move(p));
     }
   }

@@ -26,11 +26,11 @@
 #include <qmp/internal/Quad_topology.h>
 #include <qmp/parameters.h>
 
+#include <CGAL/Origin.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/number_utils.h>
-#include <CGAL/Origin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,8 +58,8 @@ namespace internal {
 /// it is null or not finite.
 template <typename GeomTraits>
 typename GeomTraits::Vector_3 scaled_to_unit_size(const typename GeomTraits::Vector_3& v, const GeomTraits& traits) {
-  const double largest = std::max({std::fabs(CGAL::to_double(v.x())), std::fabs(CGAL::to_double(v.y())),
-                                   std::fabs(CGAL::to_double(v.z()))});
+  const double largest = std::max(
+      {std::fabs(CGAL::to_double(v.x())), std::fabs(CGAL::to_double(v.y())), std::fabs(CGAL::to_double(v.z()))});
   if (!(largest > 0) || !std::isfinite(largest)) return v;
   const int exponent = std::ilogb(largest);
   // two half steps: 2^-exponent alone overflows for subnormal coordinates
@@ -71,9 +71,10 @@ typename GeomTraits::Vector_3 scaled_to_unit_size(const typename GeomTraits::Vec
 /// The normal of the quad (p0, p1, p2, p3): the cross product of its diagonals, each scaled to unit
 /// size first (see the top of this file). Null exactly when the quad has zero vector area.
 template <typename GeomTraits>
-typename GeomTraits::Vector_3 quad_normal(const typename GeomTraits::Point_3& p0, const typename GeomTraits::Point_3& p1,
-                                          const typename GeomTraits::Point_3& p2, const typename GeomTraits::Point_3& p3,
-                                          const GeomTraits& traits) {
+typename GeomTraits::Vector_3 quad_normal(const typename GeomTraits::Point_3& p0,
+                                          const typename GeomTraits::Point_3& p1,
+                                          const typename GeomTraits::Point_3& p2,
+                                          const typename GeomTraits::Point_3& p3, const GeomTraits& traits) {
   auto vector = traits.construct_vector_3_object();
   return traits.construct_cross_product_vector_3_object()(scaled_to_unit_size(vector(p0, p2), traits),
                                                           scaled_to_unit_size(vector(p1, p3), traits));
@@ -81,8 +82,9 @@ typename GeomTraits::Vector_3 quad_normal(const typename GeomTraits::Point_3& p0
 
 /// The normal of face `f` of `m`, whose vertex points are `points` (by vertex index).
 template <typename GeomTraits>
-typename GeomTraits::Vector_3 face_normal(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points,
-                                          int f, const GeomTraits& traits) {
+typename GeomTraits::Vector_3 face_normal(const Quad_topology& m,
+                                          const std::vector<typename GeomTraits::Point_3>& points, int f,
+                                          const GeomTraits& traits) {
   const int h = m.face_halfedge[f];
   return quad_normal(points[m.source(h)], points[m.target[h]], points[m.target[m.next[h]]],
                      points[m.target[m.next[m.next[h]]]], traits);
@@ -160,7 +162,9 @@ void compute_dihedral_angles(const FaceGraph& g, EdgeAngleMap theta,
   };
   for (typename GT::edge_descriptor e : edges(g)) {
     const typename GT::halfedge_descriptor h = halfedge(e, g);
-    put(theta, e, is_border_edge(h, g) ? 0. : internal::angle_between(normal(face(h, g)), normal(face(opposite(h, g), g)), traits));
+    put(theta, e,
+        is_border_edge(h, g) ? 0.
+                             : internal::angle_between(normal(face(h, g)), normal(face(opposite(h, g), g)), traits));
   }
 }
 

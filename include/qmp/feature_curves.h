@@ -16,10 +16,10 @@
 ///
 /// Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
 /// Integration (`internal::add_feature_curve_paths()`, called by
-/// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced at time 0, like extraordinary vertices); a particle continues
-/// straight from each end that stopped only because H ended there (type 2: from the ordinary end;
-/// type 3: from both ends, the second as a path of its own seeded at the first vertex). No new
-/// extraordinary seed is introduced, so the result is still a structured partition.
+/// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced
+/// at time 0, like extraordinary vertices); a particle continues straight from each end that stopped only because H
+/// ended there (type 2: from the ordinary end; type 3: from both ends, the second as a path of its own seeded at the
+/// first vertex). No new extraordinary seed is introduced, so the result is still a structured partition.
 #ifndef QMP_FEATURE_CURVES_H
 #define QMP_FEATURE_CURVES_H
 
@@ -39,10 +39,14 @@ enum class Feature_curve_type { type1, type2, type3, closed };
 
 inline const char* to_string(Feature_curve_type t) {
   switch (t) {
-    case Feature_curve_type::type1: return "type1";
-    case Feature_curve_type::type2: return "type2";
-    case Feature_curve_type::type3: return "type3";
-    case Feature_curve_type::closed: return "closed";
+    case Feature_curve_type::type1:
+      return "type1";
+    case Feature_curve_type::type2:
+      return "type2";
+    case Feature_curve_type::type3:
+      return "type3";
+    case Feature_curve_type::closed:
+      return "closed";
   }
   return "?";
 }
@@ -77,8 +81,8 @@ struct Feature_curve_record {
 
 /// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it.
 inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topology& m, const std::vector<char>& sharp,
-                                                                 const std::vector<double>& theta,
-                                                                 const Feature_curve_parameters& options) {
+                                                                const std::vector<double>& theta,
+                                                                const Feature_curve_parameters& options) {
   const int ne = m.number_of_edges();
   std::vector<char> in_h(sharp.begin(), sharp.end());
   std::vector<int> order;
@@ -167,10 +171,14 @@ inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topol
 
 inline Path_kind path_kind(Feature_curve_type t) {
   switch (t) {
-    case Feature_curve_type::type1: return Path_kind::feature_type1;
-    case Feature_curve_type::type2: return Path_kind::feature_type2;
-    case Feature_curve_type::type3: return Path_kind::feature_type3;
-    case Feature_curve_type::closed: break;
+    case Feature_curve_type::type1:
+      return Path_kind::feature_type1;
+    case Feature_curve_type::type2:
+      return Path_kind::feature_type2;
+    case Feature_curve_type::type3:
+      return Path_kind::feature_type3;
+    case Feature_curve_type::closed:
+      break;
   }
   return Path_kind::feature_closed;
 }

@@ -15,8 +15,8 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace qmp {
@@ -80,7 +80,7 @@ void make_bracket(PolygonMesh& mesh, int k = 4) {
       if (!(x == 3 && y == 1)) voxels.push_back({x, y, 0});  // base plate with a hole
   for (int y = 0; y < 3; ++y)
     for (int z = 1; z < 4; ++z) voxels.push_back({0, y, z});  // upright wall
-  voxels.push_back({1, 1, 1});  // a rib joining wall and plate
+  voxels.push_back({1, 1, 1});                                // a rib joining wall and plate
   make_polycube(mesh, voxels, k);
 }
 
@@ -97,7 +97,9 @@ void make_torus(PolygonMesh& mesh, int around, int along, double R = 3.0, double
       const double u = two_pi * i / around, v = two_pi * j / along;
       points.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
     }
-  auto id = [&](int i, int j) { return static_cast<std::size_t>(((i + around) % around) * along + (j + along) % along); };
+  auto id = [&](int i, int j) {
+    return static_cast<std::size_t>(((i + around) % around) * along + (j + along) % along);
+  };
   for (int i = 0; i < around; ++i)
     for (int j = 0; j < along; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   clear(mesh);

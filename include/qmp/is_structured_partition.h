@@ -95,8 +95,7 @@ inline Partition_check check_partition(const Quad_topology& m, const std::vector
       std::ostringstream out;
       out << "edge (" << m.target[2 * e] << ", " << m.target[2 * e + 1] << ") ";
       if (on_path)
-        out << "of path " << edge_path[e] << " lies inside patch " << face_patch[m.face[2 * e]]
-            << ": a dangling path";
+        out << "of path " << edge_path[e] << " lies inside patch " << face_patch[m.face[2 * e]] << ": a dangling path";
       else
         out << "separates patches " << face_patch[m.face[2 * e]] << " and " << face_patch[m.face[2 * e + 1]]
             << " but is on no path";
@@ -172,7 +171,8 @@ Partition_check check_structured_partition(const FaceGraph& g, FacePatchMap face
 template <typename FaceGraph, typename FacePatchMap>
 Partition_check check_structured_partition(const FaceGraph& g, FacePatchMap face_patch) {
   using Vertex = typename boost::graph_traits<FaceGraph>::vertex_descriptor;
-  return internal::check_structured_partition(g, face_patch, static_cast<const std::vector<std::vector<Vertex>>*>(nullptr));
+  return internal::check_structured_partition(g, face_patch,
+                                              static_cast<const std::vector<std::vector<Vertex>>*>(nullptr));
 }
 
 /// `check_structured_partition(g, face_patch).valid`.

@@ -41,32 +41,43 @@ enum class Path_kind { extraordinary, cut, feature_type1, feature_type2, feature
 
 /// How a path ended.
 enum class Path_end {
-  running,        ///< not traced yet
-  boundary,       ///< reached the border of the mesh
-  t_junction,     ///< reached a vertex already on a path (its own included)
-  collision,      ///< met another particle head-on (inside an edge or at a vertex), or three or more met
-  extraordinary   ///< reached an extraordinary vertex
+  running,       ///< not traced yet
+  boundary,      ///< reached the border of the mesh
+  t_junction,    ///< reached a vertex already on a path (its own included)
+  collision,     ///< met another particle head-on (inside an edge or at a vertex), or three or more met
+  extraordinary  ///< reached an extraordinary vertex
 };
 
 inline const char* to_string(Path_kind k) {
   switch (k) {
-    case Path_kind::extraordinary: return "extraordinary";
-    case Path_kind::cut: return "cut";
-    case Path_kind::feature_type1: return "feature_type1";
-    case Path_kind::feature_type2: return "feature_type2";
-    case Path_kind::feature_type3: return "feature_type3";
-    case Path_kind::feature_closed: return "feature_closed";
+    case Path_kind::extraordinary:
+      return "extraordinary";
+    case Path_kind::cut:
+      return "cut";
+    case Path_kind::feature_type1:
+      return "feature_type1";
+    case Path_kind::feature_type2:
+      return "feature_type2";
+    case Path_kind::feature_type3:
+      return "feature_type3";
+    case Path_kind::feature_closed:
+      return "feature_closed";
   }
   return "?";
 }
 
 inline const char* to_string(Path_end e) {
   switch (e) {
-    case Path_end::running: return "running";
-    case Path_end::boundary: return "boundary";
-    case Path_end::t_junction: return "t_junction";
-    case Path_end::collision: return "collision";
-    case Path_end::extraordinary: return "extraordinary";
+    case Path_end::running:
+      return "running";
+    case Path_end::boundary:
+      return "boundary";
+    case Path_end::t_junction:
+      return "t_junction";
+    case Path_end::collision:
+      return "collision";
+    case Path_end::extraordinary:
+      return "extraordinary";
   }
   return "?";
 }

@@ -54,10 +54,10 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   explicit Named_parameters(const T& v) : Cgal_pack(v) {}
   Named_parameters(const T& v, const Base& b) : Cgal_pack(v, b) {}
 
-#define QMP_ADD_NAMED_PARAMETER(TAG, NAME)                                   \
-  template <typename K>                                                      \
-  Named_parameters<K, TAG, Named_parameters> NAME(const K& k) const {       \
-    return Named_parameters<K, TAG, Named_parameters>(k, *this);            \
+#define QMP_ADD_NAMED_PARAMETER(TAG, NAME)                            \
+  template <typename K>                                               \
+  Named_parameters<K, TAG, Named_parameters> NAME(const K& k) const { \
+    return Named_parameters<K, TAG, Named_parameters>(k, *this);      \
   }
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::method_t, method)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::cut_non_disk_regions_t, cut_non_disk_regions)
@@ -99,10 +99,10 @@ template <typename K>
 Named_parameters<K, qmp::internal_np::cut_non_disk_regions_t> cut_non_disk_regions(const K& k) {
   return Named_parameters<K, qmp::internal_np::cut_non_disk_regions_t>(k);
 }
-#define QMP_FREE_NAMED_PARAMETER(TAG, NAME)                          \
-  template <typename K>                                                \
-  Named_parameters<K, qmp::internal_np::TAG> NAME(const K& k) {        \
-    return Named_parameters<K, qmp::internal_np::TAG>(k);              \
+#define QMP_FREE_NAMED_PARAMETER(TAG, NAME)                     \
+  template <typename K>                                         \
+  Named_parameters<K, qmp::internal_np::TAG> NAME(const K& k) { \
+    return Named_parameters<K, qmp::internal_np::TAG>(k);       \
   }
 /// The weight of flat edges in the path cost F(W) = -C(W) + alpha D(W) (default 0.4).
 QMP_FREE_NAMED_PARAMETER(alpha_t, alpha)
@@ -132,10 +132,10 @@ QMP_FREE_NAMED_PARAMETER(smooth_angle_t, smooth_angle)
 #undef QMP_FREE_NAMED_PARAMETER
 
 // Every CGAL parameter can start a qmp pack too.
-#define CGAL_add_named_parameter(X, Y, Z)                               \
-  template <typename K>                                                 \
-  Named_parameters<K, CGAL::internal_np::X> Z(const K& k) {             \
-    return Named_parameters<K, CGAL::internal_np::X>(k);                \
+#define CGAL_add_named_parameter(X, Y, Z)                   \
+  template <typename K>                                     \
+  Named_parameters<K, CGAL::internal_np::X> Z(const K& k) { \
+    return Named_parameters<K, CGAL::internal_np::X>(k);    \
   }
 #include <CGAL/STL_Extension/internal/parameters_interface.h>
 #undef CGAL_add_named_parameter

@@ -64,7 +64,7 @@ struct Partition_layout {
   std::vector<Patch_grid<FaceGraph>> grids;  ///< as `qmp::extract_patch_grids()` returns them
   std::vector<Layout_patch> patches;         ///< in the order of `grids`
   std::vector<Layout_chain> chains;
-  std::vector<bool> is_junction;             ///< by vertex index
+  std::vector<bool> is_junction;  ///< by vertex index
 };
 
 /// The layout of the structured partition `face_patch` (a readable face property map with integer
@@ -96,10 +96,14 @@ Partition_layout<FaceGraph> compute_partition_layout(const FaceGraph& g, FacePat
       const int length = side % 2 == 0 ? m : n;
       auto at = [&](int t) {
         switch (side) {
-          case 0: return index(pg.vertex(t, 0));
-          case 1: return index(pg.vertex(m, t));
-          case 2: return index(pg.vertex(t, n));
-          default: return index(pg.vertex(0, t));
+          case 0:
+            return index(pg.vertex(t, 0));
+          case 1:
+            return index(pg.vertex(m, t));
+          case 2:
+            return index(pg.vertex(t, n));
+          default:
+            return index(pg.vertex(0, t));
         }
       };
       // Counter-clockwise around the patch: bottom and right forward, top and left backward.
@@ -133,10 +137,14 @@ Partition_layout<FaceGraph> compute_partition_layout(const FaceGraph& g, FacePat
     // The polygon: bottom and right forward, then top and left backward, junctions only.
     auto side_vertex = [&](int side, int t) {
       switch (side) {
-        case 0: return index(pg.vertex(t, 0));
-        case 1: return index(pg.vertex(m, t));
-        case 2: return index(pg.vertex(t, n));
-        default: return index(pg.vertex(0, t));
+        case 0:
+          return index(pg.vertex(t, 0));
+        case 1:
+          return index(pg.vertex(m, t));
+        case 2:
+          return index(pg.vertex(t, n));
+        default:
+          return index(pg.vertex(0, t));
       }
     };
     for (int side = 0; side < 4; ++side) {

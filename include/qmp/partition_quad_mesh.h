@@ -8,15 +8,16 @@
 /// | mcg | seeds, trace (constant speed), cut |
 /// | sc | dihedral_angles, seeds, trace (speed control), cut |
 /// | pf | dihedral_angles, seeds, trace (speed control), cut, flip |
-/// | fc | dihedral_angles, seeds, feature_curves, trace (speed control), cut, flip, and removal with `remove_flat_paths(true)` |
+/// | fc | dihedral_angles, seeds, feature_curves, trace (speed control), cut, flip, and removal with
+/// `remove_flat_paths(true)` |
 #ifndef QMP_PARTITION_QUAD_MESH_H
 #define QMP_PARTITION_QUAD_MESH_H
 
 #include <qmp/Motorcycle_graph.h>
 #include <qmp/parameters.h>
 
-#include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/Named_function_parameters.h>
+#include <CGAL/boost/graph/named_params_helper.h>
 
 namespace qmp {
 
@@ -34,24 +35,36 @@ enum class Partition_stage {
 
 inline const char* to_string(Partition_stage s) {
   switch (s) {
-    case Partition_stage::validation: return "validation";
-    case Partition_stage::dihedral_angles: return "dihedral_angles";
-    case Partition_stage::seeds: return "seeds";
-    case Partition_stage::feature_curves: return "feature_curves";
-    case Partition_stage::trace: return "trace";
-    case Partition_stage::cut: return "cut";
-    case Partition_stage::flip: return "flip";
-    case Partition_stage::removal: return "removal";
+    case Partition_stage::validation:
+      return "validation";
+    case Partition_stage::dihedral_angles:
+      return "dihedral_angles";
+    case Partition_stage::seeds:
+      return "seeds";
+    case Partition_stage::feature_curves:
+      return "feature_curves";
+    case Partition_stage::trace:
+      return "trace";
+    case Partition_stage::cut:
+      return "cut";
+    case Partition_stage::flip:
+      return "flip";
+    case Partition_stage::removal:
+      return "removal";
   }
   return "?";
 }
 
 inline const char* to_string(Method m) {
   switch (m) {
-    case Method::mcg: return "mcg";
-    case Method::sc: return "sc";
-    case Method::pf: return "pf";
-    case Method::fc: return "fc";
+    case Method::mcg:
+      return "mcg";
+    case Method::sc:
+      return "sc";
+    case Method::pf:
+      return "pf";
+    case Method::fc:
+      return "fc";
   }
   return "?";
 }
@@ -102,7 +115,8 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
 
   const Method method = choose_parameter(get_parameter(np, internal_np::method), Method::mcg);
   const bool cut = choose_parameter(get_parameter(np, internal_np::cut_non_disk_regions), true);
-  const bool removal = method == Method::fc && choose_parameter(get_parameter(np, internal_np::remove_flat_paths), false);
+  const bool removal =
+      method == Method::fc && choose_parameter(get_parameter(np, internal_np::remove_flat_paths), false);
   auto stage = [&](Partition_stage s, auto&& run) {
     visitor.start_stage(s);
     run();
@@ -144,19 +158,19 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
 ///     speed control; `Method::pf`: speed control then path flipping; `Method::fc`: the paper's
 ///     feature-aware method (feature curves, speed control, path flipping), with flat path removal
 ///     when `remove_flat_paths(true)` \cgalParamNEnd
-///   \cgalParamNBegin{alpha} `double`, the weight of flat edges in the path cost F(W) = -C(W) + alpha D(W), default 0.4 \cgalParamNEnd
-///   \cgalParamNBegin{epsilon} `double` (radians), an edge with theta <= epsilon is flat, default 1.0 \cgalParamNEnd
-///   \cgalParamNBegin{min_speed} `double`, the lower bound of the speed-control speed, default 0.01 \cgalParamNEnd
-///   \cgalParamNBegin{speed_map} a readable edge property map of speeds (> 0) used instead of the
+///   \cgalParamNBegin{alpha} `double`, the weight of flat edges in the path cost F(W) = -C(W) + alpha D(W), default 0.4
+///   \cgalParamNEnd \cgalParamNBegin{epsilon} `double` (radians), an edge with theta <= epsilon is flat, default 1.0
+///   \cgalParamNEnd \cgalParamNBegin{min_speed} `double`, the lower bound of the speed-control speed, default 0.01
+///   \cgalParamNEnd \cgalParamNBegin{speed_map} a readable edge property map of speeds (> 0) used instead of the
 ///     dihedral angle by `sc`, `pf` and `fc` \cgalParamNEnd
 ///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} `unsigned`, the seed of the random search, default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{number_of_iterations} `std::size_t`, the most flips applied, default unbounded \cgalParamNEnd
 ///   \cgalParamNBegin{rho} `double` (radians), feature edges have theta > rho, default 0.4 \cgalParamNEnd
 ///   \cgalParamNBegin{tau} `std::size_t`, feature curves of fewer edges are discarded, default 15 \cgalParamNEnd
-///   \cgalParamNBegin{tagging} `bool`, drop the sharp edges alongside a kept feature curve, default `true` \cgalParamNEnd
-///   \cgalParamNBegin{remove_flat_paths} `bool`, flat path removal after `Method::fc`, default `false` \cgalParamNEnd
-///   \cgalParamNBegin{eta} `double`, removal removes paths with F(W) > eta, default 0 \cgalParamNEnd
+///   \cgalParamNBegin{tagging} `bool`, drop the sharp edges alongside a kept feature curve, default `true`
+///   \cgalParamNEnd \cgalParamNBegin{remove_flat_paths} `bool`, flat path removal after `Method::fc`, default `false`
+///   \cgalParamNEnd \cgalParamNBegin{eta} `double`, removal removes paths with F(W) > eta, default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{smoothness} `bool`, the boundary smoothness criterion of removal, default `true` \cgalParamNEnd
 ///   \cgalParamNBegin{smooth_angle} `double` in [0, pi] (radians), its angle P, default 25 degrees (0.436);
 ///     a value outside [0, pi] throws `std::invalid_argument` \cgalParamNEnd
@@ -191,7 +205,8 @@ Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_p
   visitor.end_stage(Partition_stage::validation, static_cast<const Motorcycle_graph<FaceGraph, VPM, Traits>&>(mg));
   const Partition_statistics statistics = run_partition_stages(mg, np);
   mg.output_partition(face_patch);
-  if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, CGAL::internal_np::edge_is_constrained_t>::value) {
+  if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters,
+                                                        CGAL::internal_np::edge_is_constrained_t>::value) {
     mg.output_constrained_edges(get_parameter(np, CGAL::internal_np::edge_is_constrained));
   }
   return statistics;

@@ -57,7 +57,8 @@ struct Path_cost {
   }
 
   /// G_W of `paths`.
-  double operator()(const Quad_topology& m, const std::vector<Path_record>& paths, const std::vector<double>& theta) const {
+  double operator()(const Quad_topology& m, const std::vector<Path_record>& paths,
+                    const std::vector<double>& theta) const {
     double g = 0;
     for (const Path_record& p : paths) g += (*this)(m, p, theta);
     return g;

@@ -53,8 +53,8 @@ namespace internal {
 /// The parameters of flat path removal, read from named parameters.
 struct Removal_parameters {
   Path_cost cost;
-  double eta = 0;           // remove paths with F(W) > eta
-  bool smoothness = true;   // the boundary smoothness criterion
+  double eta = 0;                                                         // remove paths with F(W) > eta
+  bool smoothness = true;                                                 // the boundary smoothness criterion
   double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // P, radians
 
   template <typename NamedParameters>
@@ -67,7 +67,8 @@ struct Removal_parameters {
     p.smoothness = choose_parameter(get_parameter(np, internal_np::smoothness), p.smoothness);
     p.smooth_angle = choose_parameter(get_parameter(np, internal_np::smooth_angle), p.smooth_angle);
     if (!(p.smooth_angle >= 0 && p.smooth_angle <= boost::math::constants::pi<double>()))
-      throw std::invalid_argument("qmp: smooth_angle must be in [0, pi] radians, not " + std::to_string(p.smooth_angle));
+      throw std::invalid_argument("qmp: smooth_angle must be in [0, pi] radians, not " +
+                                  std::to_string(p.smooth_angle));
     return p;
   }
 };

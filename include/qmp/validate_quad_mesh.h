@@ -16,17 +16,17 @@
 #include <qmp/parameters.h>
 
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Union_find.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/number_utils.h>
-#include <CGAL/Union_find.h>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <iterator>
 #include <limits>
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -110,7 +110,9 @@ struct Soup_edges {
   struct Side {
     std::uint64_t edge;
     std::uint32_t face, side;
-    bool operator<(const Side& o) const { return edge != o.edge ? edge < o.edge : face != o.face ? face < o.face : side < o.side; }
+    bool operator<(const Side& o) const {
+      return edge != o.edge ? edge < o.edge : face != o.face ? face < o.face : side < o.side;
+    }
   };
   const std::vector<std::array<std::size_t, 4>>& faces;
   std::vector<Side> sides;  // sorted by edge, then face: the sides of one edge are adjacent
@@ -154,7 +156,8 @@ inline void check_soup_edge_manifold(const Soup_edges& e) {
       third = &sides[k + 2];
   if (third == nullptr) return;
   const Side* first = third - 2;
-  const std::size_t a = static_cast<std::size_t>(third->edge >> 32), b = static_cast<std::size_t>(third->edge & 0xffffffffu);
+  const std::size_t a = static_cast<std::size_t>(third->edge >> 32),
+                    b = static_cast<std::size_t>(third->edge & 0xffffffffu);
   std::ostringstream out;
   out << edge_name(a, b) << " is shared by more than two faces (faces " << first[0].face << ", " << first[1].face
       << " and " << first[2].face << "): the mesh is not edge-manifold";
@@ -313,7 +316,8 @@ void validate_quad_mesh(const FaceGraph& g, const NamedParameters& np = paramete
   using E = Invalid_mesh_error::Element;
 
   if (faces(g).empty()) throw Invalid_mesh_error("the mesh is empty: it has no faces");
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
   const auto vim = CGAL::get_initialized_vertex_index_map(g, np);
   const auto fim = CGAL::get_initialized_face_index_map(g, np);
 
@@ -346,7 +350,8 @@ void validate_quad_mesh(const FaceGraph& g, const NamedParameters& np = paramete
   CGAL::Polygon_mesh_processing::non_manifold_vertices(g, std::back_inserter(umbrellas));
   if (!umbrellas.empty()) {
     std::size_t first = std::numeric_limits<std::size_t>::max();
-    for (typename GT::halfedge_descriptor h : umbrellas) first = (std::min)(first, static_cast<std::size_t>(get(vim, target(h, g))));
+    for (typename GT::halfedge_descriptor h : umbrellas)
+      first = (std::min)(first, static_cast<std::size_t>(get(vim, target(h, g))));
     std::ostringstream out;
     out << "vertex " << first << " is non-manifold: its faces form more than one fan";
     throw Invalid_mesh_error(out.str(), E::vertex, first);

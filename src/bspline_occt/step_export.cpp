@@ -156,7 +156,8 @@ namespace bspline {
 namespace {
 
 // Distinct knots and multiplicities of a full knot vector.
-void split_knots(const std::vector<double>& full, Handle(TColStd_HArray1OfReal)& values, Handle(TColStd_HArray1OfInteger)& mults) {
+void split_knots(const std::vector<double>& full, Handle(TColStd_HArray1OfReal) & values,
+                 Handle(TColStd_HArray1OfInteger) & mults) {
   std::vector<double> v;
   std::vector<int> m;
   for (double k : full) {
@@ -260,15 +261,28 @@ Built_brep to_brep(const Watertight_model& model) {
         gp_Pnt2d origin;
         gp_Dir2d direction(1, 0);
         switch (side) {
-          case 0: origin = gp_Pnt2d(start, 0); direction = gp_Dir2d(step, 0); break;
-          case 1: origin = gp_Pnt2d(m, start); direction = gp_Dir2d(0, step); break;
-          case 2: origin = gp_Pnt2d(start, n); direction = gp_Dir2d(step, 0); break;
-          default: origin = gp_Pnt2d(0, start); direction = gp_Dir2d(0, step); break;
+          case 0:
+            origin = gp_Pnt2d(start, 0);
+            direction = gp_Dir2d(step, 0);
+            break;
+          case 1:
+            origin = gp_Pnt2d(m, start);
+            direction = gp_Dir2d(0, step);
+            break;
+          case 2:
+            origin = gp_Pnt2d(start, n);
+            direction = gp_Dir2d(step, 0);
+            break;
+          default:
+            origin = gp_Pnt2d(0, start);
+            direction = gp_Dir2d(0, step);
+            break;
         }
         builder.UpdateEdge(edges[piece.chain], new Geom2d_Line(origin, direction), faces[p], tolerance);
         const bool along_side = !piece.reversed;
         const bool loop_along_side = side < 2;
-        builder.Add(wire, edges[piece.chain].Oriented(along_side == loop_along_side ? TopAbs_FORWARD : TopAbs_REVERSED));
+        builder.Add(wire,
+                    edges[piece.chain].Oriented(along_side == loop_along_side ? TopAbs_FORWARD : TopAbs_REVERSED));
       }
     }
     wire.Closed(true);
@@ -343,7 +357,8 @@ Built_brep to_brep(const Watertight_model& model) {
   result.summary.border_chains = border_chains;
   result.summary.valid = BRepCheck_Analyzer(result.shape).IsValid();
   result.summary.free_edges = count_free_edges(result.shape);
-  if (!result.summary.valid) throw std::runtime_error("OpenCASCADE finds the B-rep of the model invalid (BRepCheck_Analyzer)");
+  if (!result.summary.valid)
+    throw std::runtime_error("OpenCASCADE finds the B-rep of the model invalid (BRepCheck_Analyzer)");
   return result;
 }
 

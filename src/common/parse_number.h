@@ -21,7 +21,8 @@ double parse_number(const std::string& option, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || !std::isfinite(value)) throw Error("option " + option + " needs a number, not '" + text + "'");
+  if (used != text.size() || !std::isfinite(value))
+    throw Error("option " + option + " needs a number, not '" + text + "'");
   return value;
 }
 

@@ -92,18 +92,18 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
 /// defaults are the paper's full method: feature curves, speed control, path flipping and flat
 /// path removal with the smoothness criterion.
 struct Partition_options {
-  std::string method = "fc";  // mcg, sc, pf or fc
+  std::string method = "fc";          // mcg, sc, pf or fc
   double alpha = 0.4, epsilon = 1.0;  // path cost F = -C + alpha D
   double rho = 0.4;                   // feature edges (curves and coverage): theta > rho
   qmp::Flip_search search = qmp::Flip_search::greedy;
   unsigned seed = 0;
-  std::size_t tau = 15;  // fc: feature curves of fewer edges are dropped
-  bool tagging = true;   // fc
+  std::size_t tau = 15;     // fc: feature curves of fewer edges are dropped
+  bool tagging = true;      // fc
   bool remove_flat = true;  // fc: flat path removal
   double eta = 0;           // removal: paths with F > eta
   bool smoothness = true;   // removal: the boundary smoothness criterion
   double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
-  bool stages = false;      // also run the methods before this one (mcg, sc, pf), for the report
+  bool stages = false;             // also run the methods before this one (mcg, sc, pf), for the report
   std::vector<std::string> given;  // the options given on the command line, for check()
 
   /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
@@ -145,8 +145,8 @@ struct Stage_result {
   std::size_t patches = 0, t_junctions = 0;
   qmp::Feature_coverage coverage;
   double ms = 0;
-  std::vector<qmp::Path_snapshot> paths;     // with --stages
-  std::vector<int> face_patch;               // with --stages
+  std::vector<qmp::Path_snapshot> paths;  // with --stages
+  std::vector<int> face_patch;            // with --stages
 };
 
 /// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
@@ -169,18 +169,18 @@ extern const char* const partition_options_help;
 /// A partition of the mesh read from a file, checked by `qmp::internal::check_partition()`.
 struct Partition_outcome {
   Mesh mesh;
-  std::vector<int> face_patch;                      // by face index (the file's order)
-  std::vector<qmp::internal::Path_record> paths;    // vertex indices in the file's order
+  std::vector<int> face_patch;                    // by face index (the file's order)
+  std::vector<qmp::internal::Path_record> paths;  // vertex indices in the file's order
   qmp::Partition_statistics statistics;
   std::size_t border_edges = 0;
   std::vector<double> path_costs;
-  double cost = 0;  // G_W
+  double cost = 0;                                         // G_W
   std::vector<std::pair<std::string, double>> timings_ms;  // by step, in order
   std::vector<Stage_result> stages;
   qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
   std::vector<qmp::internal::Feature_curve_record> feature_curves;  // for fc
-  std::vector<std::size_t> extraordinary_vertices;                 // vertex indices
+  std::vector<std::size_t> extraordinary_vertices;                  // vertex indices
   bool has_removal = false;
   qmp::Removal_statistics removal;
   Paper_table table;  // for fc

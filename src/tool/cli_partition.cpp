@@ -62,12 +62,14 @@ void check_outputs(const std::string& input, const std::vector<std::string>& out
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const std::string& f = outputs[i];
     if (f.empty() || f == "-") continue;
-    if (!input.empty() && same_file(f, input)) throw Usage_error("output " + f + " is the input file: qmp does not overwrite its input");
+    if (!input.empty() && same_file(f, input))
+      throw Usage_error("output " + f + " is the input file: qmp does not overwrite its input");
     for (std::size_t j = 0; j < i; ++j)
       if (!outputs[j].empty() && outputs[j] != "-" && same_file(f, outputs[j]))
         throw Usage_error("outputs " + outputs[j] + " and " + f + " are the same file");
     const fs::path parent = fs::absolute(f, ec).parent_path();
-    if (!fs::is_directory(parent, ec)) throw Output_error("cannot write " + f + ": the folder " + parent.string() + " does not exist");
+    if (!fs::is_directory(parent, ec))
+      throw Output_error("cannot write " + f + ": the folder " + parent.string() + " does not exist");
     if (fs::is_directory(f, ec)) throw Output_error("cannot write " + f + ": it is a folder");
     if (fs::exists(f, ec)) {
       // root may write any file: the permission bits say whether the user meant it to be kept
@@ -82,7 +84,8 @@ void check_outputs(const std::string& input, const std::vector<std::string>& out
 
 Mesh_format mesh_format(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".ply") return Mesh_format::ply;
   if (ext == ".off") return Mesh_format::off;
   if (ext == ".obj") return Mesh_format::obj;
@@ -113,7 +116,8 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
     }
     for (Mesh::Face_index f : faces(mesh)) {
       out << degree(f, mesh);
-      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) out << " " << static_cast<std::size_t>(v);
+      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
+        out << " " << static_cast<std::size_t>(v);
       const CGAL::IO::Color c = patch_colour(static_cast<std::size_t>(face_patch[f]));
       out << " " << int(c.r()) << " " << int(c.g()) << " " << int(c.b()) << "\n";
     }
@@ -128,7 +132,8 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
     for (Mesh::Face_index f : faces(mesh)) {
       if (face_patch[f] != group) out << "g patch_" << (group = face_patch[f]) << "\n";
       out << "f";
-      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) out << " " << static_cast<std::size_t>(v) + 1;
+      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
+        out << " " << static_cast<std::size_t>(v) + 1;
       out << "\n";
     }
   }
@@ -142,12 +147,24 @@ CGAL::IO::Color patch_colour(std::size_t patch) {
   const double s = 0.55, v = 0.95, c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = c, g = x; break;
-    case 1: r = x, g = c; break;
-    case 2: g = c, b = x; break;
-    case 3: g = x, b = c; break;
-    case 4: r = x, b = c; break;
-    default: r = c, b = x; break;
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
   }
   auto byte = [&](double t) { return static_cast<unsigned char>(std::lround(255 * (t + m))); };
   return CGAL::IO::Color(byte(r), byte(g), byte(b));
@@ -248,11 +265,11 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
   return known;
 }
 
-
 void Partition_options::check() const {
   auto has = [&](const char* o) { return std::find(given.begin(), given.end(), o) != given.end(); };
   const bool fc = method == "fc";
-  for (const char* o : {"--tau", "--no-tagging", "--remove-flat", "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
+  for (const char* o :
+       {"--tau", "--no-tagging", "--remove-flat", "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
     if (has(o) && !fc) throw Usage_error(std::string("option ") + o + " applies to --method fc only, not " + method);
   for (const char* o : {"--eta", "--smooth-angle", "--no-smoothness"})
     if (has(o) && !remove_flat)
@@ -291,9 +308,11 @@ std::vector<int> labels_of(const Graph& mg, const std::vector<qmp::Path_snapshot
   std::vector<char> on_path(m.number_of_edges(), 0);
   for (const qmp::Path_snapshot& p : paths)
     for (std::size_t k = 1; k < p.vertices.size(); ++k)
-      on_path[qmp::internal::Quad_topology::edge(m.halfedge(static_cast<int>(p.vertices[k - 1]), static_cast<int>(p.vertices[k])))] = 1;
+      on_path[qmp::internal::Quad_topology::edge(
+          m.halfedge(static_cast<int>(p.vertices[k - 1]), static_cast<int>(p.vertices[k])))] = 1;
   std::vector<int> label;
-  qmp::internal::label_regions(m, [&](int e) { return on_path[e] != 0; }, label);
+  qmp::internal::label_regions(
+      m, [&](int e) { return on_path[e] != 0; }, label);
   return label;
 }
 

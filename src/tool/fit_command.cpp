@@ -102,7 +102,8 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
       o.iges = value();
     } else if (a == "--surface") {
       const std::string& kind = value();
-      if (kind != "watertight" && kind != "uniform") throw Usage_error("--surface must be watertight or uniform, not " + kind);
+      if (kind != "watertight" && kind != "uniform")
+        throw Usage_error("--surface must be watertight or uniform, not " + kind);
       o.watertight = kind == "watertight";
     } else if (a == "--feature-angle") {
       o.feature_angle = parse_number(a, value());
@@ -149,19 +150,27 @@ Json continuity_json(const qmp::bspline::Continuity_report& c) {
           {"max_gap_relative", c.max_gap_relative},
           {"max_curve_gap", c.max_curve_gap},
           {"worst_smooth", {{"chain", c.worst_smooth_chain}, {"parameter", c.worst_smooth_parameter}}},
-          {"smooth", {{"max_normal_jump_degrees", c.max_normal_jump_smooth},
-                      {"max_normal_jump_away_from_feature_corners_degrees", c.max_normal_jump_smooth_interior},
-                      {"max_normal_jump_at_vertices_degrees", c.max_normal_jump_smooth_at_vertices},
-                      {"mean_normal_jump_degrees", c.mean_normal_jump_smooth}}},
-          {"feature", {{"max_normal_jump_degrees", c.max_normal_jump_feature},
-                       {"mean_normal_jump_degrees", c.mean_normal_jump_feature}}}};
+          {"smooth",
+           {{"max_normal_jump_degrees", c.max_normal_jump_smooth},
+            {"max_normal_jump_away_from_feature_corners_degrees", c.max_normal_jump_smooth_interior},
+            {"max_normal_jump_at_vertices_degrees", c.max_normal_jump_smooth_at_vertices},
+            {"mean_normal_jump_degrees", c.mean_normal_jump_smooth}}},
+          {"feature",
+           {{"max_normal_jump_degrees", c.max_normal_jump_feature},
+            {"mean_normal_jump_degrees", c.mean_normal_jump_feature}}}};
 }
 
 #ifdef QMP_WITH_OCCT
 Json brep_json(const qmp::bspline::Brep_summary& b, double ms) {
-  return {{"solids", b.solids}, {"shells", b.shells}, {"faces", b.faces}, {"edges", b.edges},
-          {"vertices", b.vertices}, {"valid", b.valid}, {"free_edges", b.free_edges},
-          {"border_chains", b.border_chains}, {"ms", ms}};
+  return {{"solids", b.solids},
+          {"shells", b.shells},
+          {"faces", b.faces},
+          {"edges", b.edges},
+          {"vertices", b.vertices},
+          {"valid", b.valid},
+          {"free_edges", b.free_edges},
+          {"border_chains", b.border_chains},
+          {"ms", ms}};
 }
 #endif
 
@@ -299,10 +308,18 @@ void deviation_colour(double t, int rgb[3]) {
   const double f = t - band;
   double r = 0, g = 0, b = 0;
   switch (band) {
-    case 0: r = 0, g = f, b = 1; break;
-    case 1: r = 0, g = 1, b = 1 - f; break;
-    case 2: r = f, g = 1, b = 0; break;
-    default: r = 1, g = 1 - f, b = 0; break;
+    case 0:
+      r = 0, g = f, b = 1;
+      break;
+    case 1:
+      r = 0, g = 1, b = 1 - f;
+      break;
+    case 2:
+      r = f, g = 1, b = 0;
+      break;
+    default:
+      r = 1, g = 1 - f, b = 0;
+      break;
   }
   rgb[0] = static_cast<int>(std::lround(255 * r));
   rgb[1] = static_cast<int>(std::lround(255 * g));
@@ -347,7 +364,8 @@ void write_sampled_ply(std::ostream& out, const qmp::bspline::Deviation_report& 
       for (int r = 0; r + 1 < s.columns; ++r) {
         const std::size_t a = base + static_cast<std::size_t>(t) * s.columns + r;
         put<unsigned char>(out, 4);
-        for (std::size_t v : {a, a + 1, a + 1 + s.columns, a + s.columns}) put<std::int32_t>(out, static_cast<std::int32_t>(v));
+        for (std::size_t v : {a, a + 1, a + 1 + s.columns, a + s.columns})
+          put<std::int32_t>(out, static_cast<std::int32_t>(v));
         put<std::int32_t>(out, static_cast<std::int32_t>(s.patch));
       }
     base += s.points.size();
@@ -364,7 +382,8 @@ void stage(std::vector<Staged_file>& staged, const std::string& target, Write wr
   } catch (const std::runtime_error& e) {
     // Name the file the user asked for, not the temporary.
     std::string message = e.what();
-    for (std::size_t at; (at = message.find(temporary)) != std::string::npos;) message.replace(at, temporary.size(), target);
+    for (std::size_t at; (at = message.find(temporary)) != std::string::npos;)
+      message.replace(at, temporary.size(), target);
     throw Output_error(message);
   }
 }
@@ -385,7 +404,7 @@ int run_fit(const std::vector<std::string>& args) {
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; });
   namespace bp = qmp::bspline::parameters;
-  std::vector<Patch_surface> surfaces;  // uniform
+  std::vector<Patch_surface> surfaces;   // uniform
   qmp::bspline::Watertight_model model;  // watertight; the topology only for uniform
   if (o.watertight) {
     model = qmp::bspline::fit_watertight(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
@@ -394,14 +413,19 @@ int run_fit(const std::vector<std::string>& args) {
     model = qmp::bspline::model_topology(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
   }
   lap("fit");
-  const auto deviation_np = bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty()));
-  const qmp::bspline::Deviation_report d = o.watertight ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
-                                                        : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
+  const auto deviation_np =
+      bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty()));
+  const qmp::bspline::Deviation_report d = o.watertight
+                                               ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
+                                               : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
   lap("deviation");
   const qmp::bspline::Continuity_report c =
       o.watertight ? qmp::bspline::measure_continuity(model, d.bbox_diagonal)
                    : qmp::bspline::measure_continuity(
-                         model, [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return surfaces[p].surface; },
+                         model,
+                         [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& {
+                           return surfaces[p].surface;
+                         },
                          d.bbox_diagonal);
   lap("continuity");
   const std::size_t patch_count = o.watertight ? model.patches.size() : surfaces.size();
@@ -416,9 +440,9 @@ int run_fit(const std::vector<std::string>& args) {
               << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
               << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
               << "), max normal jump on smooth ones " << c.max_normal_jump_smooth << " deg (away from feature corners "
-              << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices << ", mean "
-              << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature << " (mean "
-              << c.mean_normal_jump_feature << ")\n";
+              << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices
+              << ", mean " << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature
+              << " (mean " << c.mean_normal_jump_feature << ")\n";
   }
 
   std::vector<Staged_file> staged;
@@ -431,7 +455,8 @@ int run_fit(const std::vector<std::string>& args) {
   };
   Json surfaces_j;
   if (!o.surfaces.empty()) {
-    surfaces_j = o.watertight ? watertight_json(o, model) : surfaces_json(o, surfaces, qmp::extract_patch_grids(r.mesh, face_patch));
+    surfaces_j = o.watertight ? watertight_json(o, model)
+                              : surfaces_json(o, surfaces, qmp::extract_patch_grids(r.mesh, face_patch));
     stage(staged, o.surfaces, json_file(o.surfaces, surfaces_j));
   }
   stage(staged, o.sampled, [&](const std::string& path) {
@@ -463,10 +488,12 @@ int run_fit(const std::vector<std::string>& args) {
       }
     });
   };
-  cad_file(o.step, "step", [&](const std::string& p) { return qmp::bspline::write_STEP(p, model); },
-           [&](const std::string& p) { qmp::bspline::write_STEP(p, surfaces); });
-  cad_file(o.iges, "iges", [&](const std::string& p) { return qmp::bspline::write_IGES(p, model); },
-           [&](const std::string& p) { qmp::bspline::write_IGES(p, surfaces); });
+  cad_file(
+      o.step, "step", [&](const std::string& p) { return qmp::bspline::write_STEP(p, model); },
+      [&](const std::string& p) { qmp::bspline::write_STEP(p, surfaces); });
+  cad_file(
+      o.iges, "iges", [&](const std::string& p) { return qmp::bspline::write_IGES(p, model); },
+      [&](const std::string& p) { qmp::bspline::write_IGES(p, surfaces); });
 #endif
   if (!o.report.empty()) {
     const Json j = report_json(o, partition, r, d, c, timings, cad);

@@ -45,7 +45,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-std::string asset(const unsigned char* data, std::size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
+std::string asset(const unsigned char* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
 
 std::string base64(const void* data, std::size_t size) {
   static const char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -88,10 +90,10 @@ Json uint_array(const std::vector<std::uint32_t>& v) {
 }
 
 struct Mesh_arrays {
-  std::vector<float> positions;       // 3 per vertex
-  std::vector<std::uint32_t> quads;   // 4 per face
-  std::vector<bool> border;           // by vertex
-  std::vector<std::uint32_t> valence; // by vertex
+  std::vector<float> positions;        // 3 per vertex
+  std::vector<std::uint32_t> quads;    // 4 per face
+  std::vector<bool> border;            // by vertex
+  std::vector<std::uint32_t> valence;  // by vertex
 };
 
 Mesh_arrays mesh_arrays(const Mesh& mesh) {
@@ -107,7 +109,8 @@ Mesh_arrays mesh_arrays(const Mesh& mesh) {
   }
   a.quads.reserve(4 * mesh.number_of_faces());
   for (Mesh::Face_index f : faces(mesh))
-    for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) a.quads.push_back(static_cast<std::uint32_t>(v));
+    for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
+      a.quads.push_back(static_cast<std::uint32_t>(v));
   return a;
 }
 
@@ -115,7 +118,8 @@ Mesh_arrays mesh_arrays(const Mesh& mesh) {
 std::vector<std::uint32_t> extraordinary_vertices(const Mesh_arrays& a) {
   std::vector<std::uint32_t> out;
   for (std::size_t v = 0; v < a.valence.size(); ++v)
-    if (a.valence[v] > 0 && (a.border[v] ? a.valence[v] >= 4 : a.valence[v] != 4)) out.push_back(static_cast<std::uint32_t>(v));
+    if (a.valence[v] > 0 && (a.border[v] ? a.valence[v] >= 4 : a.valence[v] != 4))
+      out.push_back(static_cast<std::uint32_t>(v));
   return out;
 }
 
@@ -174,7 +178,8 @@ Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_pa
     const std::string w = where + ": path " + std::to_string(i);
     const Json& p = paths[i];
     const std::vector<std::uint32_t> vs = vertex_list(required(p, "vertices", w), n_vertices, w);
-    for (std::size_t k = 1; k < vs.size(); ++k) path_edges.emplace(std::min(vs[k - 1], vs[k]), std::max(vs[k - 1], vs[k]));
+    for (std::size_t k = 1; k < vs.size(); ++k)
+      path_edges.emplace(std::min(vs[k - 1], vs[k]), std::max(vs[k - 1], vs[k]));
     all.insert(all.end(), vs.begin(), vs.end());
     offsets.push_back(static_cast<std::uint32_t>(all.size()));
     const Json& cost = required(p, "cost", w);
@@ -281,11 +286,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -325,7 +339,8 @@ void write_page(std::ostream& out, const Json& data) {
 
 Json partition_data(const Mesh_arrays& a, const Json& report) {
   Json data;
-  const std::string file = report.contains("mesh") && report["mesh"].is_object() ? report["mesh"].value("file", std::string()) : "";
+  const std::string file =
+      report.contains("mesh") && report["mesh"].is_object() ? report["mesh"].value("file", std::string()) : "";
   data["title"] = file.empty() ? std::string("qmp partition") : file;
   data["method"] = report.value("method", std::string());
   data["mesh"] = mesh_json(a);
@@ -411,7 +426,8 @@ int run_view(const std::vector<std::string>& args) {
   auto same = [](const std::string& x, const std::string& y) {
     return std::filesystem::absolute(x).lexically_normal() == std::filesystem::absolute(y).lexically_normal();
   };
-  if (same(output, input) || same(output, report_file)) throw Usage_error("the output " + output + " would overwrite an input");
+  if (same(output, input) || same(output, report_file))
+    throw Usage_error("the output " + output + " would overwrite an input");
   Mesh mesh;
   qmp::IO::read_quad_mesh(input, mesh);
   Json report;
@@ -426,8 +442,8 @@ int run_view(const std::vector<std::string>& args) {
   }
   if (report.contains("mesh") && report["mesh"].is_object() && report["mesh"].contains("faces") &&
       report["mesh"]["faces"] != mesh.number_of_faces())
-    throw Invalid_report_error(report_file + ": a report of a mesh with " + report["mesh"]["faces"].dump() + " faces, and " +
-                               input + " has " + std::to_string(mesh.number_of_faces()));
+    throw Invalid_report_error(report_file + ": a report of a mesh with " + report["mesh"]["faces"].dump() +
+                               " faces, and " + input + " has " + std::to_string(mesh.number_of_faces()));
   try {
     write_partition_html(output, mesh, report);
   } catch (const Invalid_report_error& e) {

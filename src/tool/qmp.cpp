@@ -12,8 +12,8 @@
 #include "cli_common.h"
 #include "html_view.h"  // the HTML viewer: --html, qmp view
 
+#include <qmp/IO/write_layout.h>
 #include <qmp/generators.h>
-#include <qmp/IO/write_layout.h>    
 #include <qmp/partition_layout.h>
 
 #include <boost/property_map/function_property_map.hpp>
@@ -182,7 +182,8 @@ Json report_json(const std::string& input, const Partition_options& options, con
     report["parameters"]["tagging"] = options.tagging;
     report["parameters"]["remove_flat"] = options.remove_flat;
     Json curves = Json::array();
-    for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
+    for (const auto& c : r.feature_curves)
+      curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
     report["feature_curves"] = std::move(curves);
     const Paper_table& t = r.table;
     Json table = {{"N_t1", t.n_t1}, {"N_s1", t.n_s1}};
@@ -249,7 +250,8 @@ int run_partition(const std::vector<std::string>& args) {
     if (parse_partition_option(args, i, options)) continue;
     if (a == "-o" || a == "--output") {
       output = value();
-      if (output == "-") throw Usage_error("-o - : the mesh cannot go to standard output; name a .ply, .off or .obj file");
+      if (output == "-")
+        throw Usage_error("-o - : the mesh cannot go to standard output; name a .ply, .off or .obj file");
     } else if (a == "--report") {
       report_file = value();
     } else if (a == "--html") {
@@ -278,8 +280,9 @@ int run_partition(const std::vector<std::string>& args) {
   // the coarse layout (qmp/partition_layout.h, qmp/IO/write_layout.h): its OBJ, and in the report
   qmp::Partition_layout<Mesh> layout;
   if (!report_file.empty() || !layout_file.empty())
-    layout = qmp::compute_partition_layout(r.mesh, boost::make_function_property_map<Mesh::Face_index>(
-                                                       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; }));
+    layout = qmp::compute_partition_layout(
+        r.mesh, boost::make_function_property_map<Mesh::Face_index>(
+                    [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; }));
   if (!layout_file.empty()) {
     staged.emplace_back(layout_file);
     std::ofstream out(staged.back().temporary());
@@ -335,7 +338,8 @@ int run_example(const std::vector<std::string>& args) {
   }
   if (name.empty() || output.empty()) throw Usage_error("qmp example needs a NAME and -o OUT.off");
   Mesh mesh;
-  if (!qmp::make_example(name, mesh)) throw Usage_error("unknown example '" + name + "' (available: bracket, torus, cylinder)");
+  if (!qmp::make_example(name, mesh))
+    throw Usage_error("unknown example '" + name + "' (available: bracket, torus, cylinder)");
   check_outputs("", {output});
   Staged_file file(output);
   {

@@ -40,8 +40,8 @@ using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
 /// What one input did: `failure` is empty when every property held.
 struct Outcome {
-  int accepted = 0;      ///< how many of the three readers accepted the bytes
-  std::string failure;   ///< the first property that failed, with the format and method
+  int accepted = 0;     ///< how many of the three readers accepted the bytes
+  std::string failure;  ///< the first property that failed, with the format and method
 };
 
 namespace internal {
@@ -136,7 +136,8 @@ inline Outcome run_input(const std::uint8_t* data, std::size_t size) {
       else if (std::string(e.what()).empty())
         outcome.failure = std::string(extension) + ": the reader rejected the input without a message";
     } catch (const std::exception& e) {
-      outcome.failure = std::string(extension) + ": the reader threw something else than Invalid_mesh_error: " + e.what();
+      outcome.failure =
+          std::string(extension) + ": the reader threw something else than Invalid_mesh_error: " + e.what();
     } catch (...) {
       outcome.failure = std::string(extension) + ": the reader threw a non-standard exception";
     }

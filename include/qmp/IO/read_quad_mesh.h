@@ -16,9 +16,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdint>
 #include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -108,7 +108,8 @@ inline void check_off_counts(const std::string& file, std::size_t line, long lon
 
 // What to reserve for `count` items of at least `bytes` bytes each in a file of `file_size` bytes.
 inline std::size_t off_reserve(long long count, unsigned long long bytes, unsigned long long file_size) {
-  return static_cast<std::size_t>(std::min<unsigned long long>(static_cast<unsigned long long>(count), file_size / bytes + 1));
+  return static_cast<std::size_t>(
+      std::min<unsigned long long>(static_cast<unsigned long long>(count), file_size / bytes + 1));
 }
 
 template <typename Point>
@@ -246,9 +247,8 @@ void read_obj(std::istream& in, const std::string& file, std::vector<Point>& poi
         polygon.push_back(static_cast<std::size_t>(absolute));
       }
       polygons.push_back(std::move(polygon));
-    } else if (t[0].size() > 16 || !std::all_of(t[0].begin, t[0].end, [](unsigned char c) {
-                 return std::isalnum(c) || c == '_';
-               })) {
+    } else if (t[0].size() > 16 ||
+               !std::all_of(t[0].begin, t[0].end, [](unsigned char c) { return std::isalnum(c) || c == '_'; })) {
       throw file_error(file, line_number, "not an OBJ statement: '" + line + "'");
     }
     // vt, vn, g, o, s, usemtl, mtllib, l, ...: carry no connectivity qmp uses.
@@ -277,10 +277,11 @@ inline void check_ply_header(std::istream& in, const std::string& file) {
     if (keyword == "property") {
       if (element.empty()) throw file_error(file, line_number, "PLY header: a property before any element");
       words >> type >> name;
-      if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" &&
-          type != "float32" && type != "double" && type != "float64")
-        throw file_error(file, line_number,
-                         "PLY header: vertex coordinate '" + name + "' of type '" + type + "'; qmp reads float and double");
+      if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" && type != "float32" &&
+          type != "double" && type != "float64")
+        throw file_error(
+            file, line_number,
+            "PLY header: vertex coordinate '" + name + "' of type '" + type + "'; qmp reads float and double");
     }
     if (keyword == "end_header") break;
   }
@@ -384,11 +385,13 @@ void read_ply(std::istream& in, const std::string& file, unsigned long long file
   std::cerr.rdbuf(cerr);
   if (ok) return;
   std::string announced;
-  for (const Ply_element& e : elements) announced += (announced.empty() ? "" : ", ") + e.name + " " + std::to_string(e.count);
+  for (const Ply_element& e : elements)
+    announced += (announced.empty() ? "" : ", ") + e.name + " " + std::to_string(e.count);
   std::string why = cgal_messages.str();
   why = why.substr(0, why.find('\n'));
-  throw file_error(file, 0, "cannot read the PLY elements (" + announced + ")" + (why.empty() ? "" : ": " + why) +
-                               "; the file is truncated or malformed");
+  throw file_error(file, 0,
+                   "cannot read the PLY elements (" + announced + ")" + (why.empty() ? "" : ": " + why) +
+                       "; the file is truncated or malformed");
 }
 
 }  // namespace internal

@@ -30,11 +30,13 @@ std::ostream& write_layout_OBJ(std::ostream& out, const FaceGraph& g, const Part
                                const NamedParameters& np = CGAL::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
   const auto vim = CGAL::get_initialized_vertex_index_map(g);
   std::vector<std::size_t> number(num_vertices(g), 0);
   out.precision(std::numeric_limits<double>::max_digits10);
-  out << "# qmp partition layout: " << layout.patches.size() << " patches, one polygon each (corners and T-junctions)\n";
+  out << "# qmp partition layout: " << layout.patches.size()
+      << " patches, one polygon each (corners and T-junctions)\n";
   std::size_t next = 0;
   for (auto v : vertices(g)) {
     const std::size_t i = static_cast<std::size_t>(get(vim, v));

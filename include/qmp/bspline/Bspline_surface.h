@@ -48,7 +48,8 @@ inline std::vector<double> junction_knots(int spans, const std::vector<int>& jun
 /// The knot span of t: `from_left` selects the span ending at t (a left limit at a knot).
 inline int find_span(const std::vector<double>& knots, double t, bool from_left = false) {
   const int poles = static_cast<int>(knots.size()) - 4;
-  const auto it = from_left ? std::lower_bound(knots.begin(), knots.end(), t) : std::upper_bound(knots.begin(), knots.end(), t);
+  const auto it =
+      from_left ? std::lower_bound(knots.begin(), knots.end(), t) : std::upper_bound(knots.begin(), knots.end(), t);
   const int s = static_cast<int>(it - knots.begin()) - 1;
   return std::min(std::max(s, 3), poles - 1);
 }
@@ -112,7 +113,8 @@ inline void basis_derivatives(const std::vector<double>& U, int span, double t, 
 class Bspline_curve {
  public:
   Bspline_curve() = default;
-  Bspline_curve(std::vector<double> knots, std::vector<Point_3> poles) : knots_(std::move(knots)), poles_(std::move(poles)) {
+  Bspline_curve(std::vector<double> knots, std::vector<Point_3> poles)
+      : knots_(std::move(knots)), poles_(std::move(poles)) {
     if (knots_.size() < 8 || poles_.size() + 4 != knots_.size())
       throw std::invalid_argument("Bspline_curve: needs #knots = #poles + 4 >= 8");
   }
@@ -233,8 +235,7 @@ class Spline_system {
     lu_.compute(a);
     // The conditions are independent for every knot configuration used here; check anyway (the
     // reciprocal condition number, not the determinant, which under- or overflows on long curves).
-    if (!(lu_.rcond() > 1e-13))
-      throw std::runtime_error("qmp::bspline: singular spline interpolation system");
+    if (!(lu_.rcond() > 1e-13)) throw std::runtime_error("qmp::bspline: singular spline interpolation system");
   }
   int spans() const { return spans_; }
   int size() const { return static_cast<int>(knots_.size()) - 4; }

@@ -207,7 +207,8 @@ inline Uniform_bicubic_surface interpolate_grid(int m, int n, const std::vector<
   // last entries (the free-end rows) stay zero.
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(m + 3, 3 * (n + 1));
   for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= m; ++i) rows.block<1, 3>(i + 1, 3 * j) = 6 * points[static_cast<std::size_t>(j) * (m + 1) + i].transpose();
+    for (int i = 0; i <= m; ++i)
+      rows.block<1, 3>(i + 1, 3 * j) = 6 * points[static_cast<std::size_t>(j) * (m + 1) + i].transpose();
   const Eigen::MatrixXd c = solver.solve(m, rows);  // c(a, 3j+k): C_{a,j}
   // Stage 2: the columns of C. Column 3a+k of the right-hand side is coordinate k of column a.
   Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(n + 3, 3 * (m + 3));
@@ -216,7 +217,8 @@ inline Uniform_bicubic_surface interpolate_grid(int m, int n, const std::vector<
   const Eigen::MatrixXd v = solver.solve(n, columns);  // v(b, 3a+k): V_{a,b}
   std::vector<Point_3> control(static_cast<std::size_t>(m + 3) * (n + 3));
   for (int b = 0; b <= n + 2; ++b)
-    for (int a = 0; a <= m + 2; ++a) control[static_cast<std::size_t>(b) * (m + 3) + a] = v.block<1, 3>(b, 3 * a).transpose();
+    for (int a = 0; a <= m + 2; ++a)
+      control[static_cast<std::size_t>(b) * (m + 3) + a] = v.block<1, 3>(b, 3 * a).transpose();
   return Uniform_bicubic_surface(m, n, std::move(control));
 }
 

@@ -16,7 +16,7 @@ namespace bspline {
 /// A boundary chain (qmp/partition_layout.h) and its curve: vertex i of the chain is the curve's
 /// point at t = i, t in [0, #vertices - 1].
 struct Model_chain {
-  std::vector<std::size_t> vertices;          ///< mesh vertex indices; front and back are junctions
+  std::vector<std::size_t> vertices;            ///< mesh vertex indices; front and back are junctions
   long long left_patch = -1, right_patch = -1;  ///< -1: mesh border
   bool feature = false;  ///< on a feature curve (sharp): no tangent continuity is sought across it
   /// By chain vertex: whether both surfaces were given one tangent plane there (a vertex where the
@@ -56,10 +56,14 @@ inline std::array<double, 2> side_parameters(const Bspline_surface& s, int side,
                                              double edges) {
   const double along = p.reversed ? p.first + edges - t : p.first + t;
   switch (side) {
-    case 0: return {along, 0.0};
-    case 1: return {static_cast<double>(s.spans_u()), along};
-    case 2: return {along, static_cast<double>(s.spans_v())};
-    default: return {0.0, along};
+    case 0:
+      return {along, 0.0};
+    case 1:
+      return {static_cast<double>(s.spans_u()), along};
+    case 2:
+      return {along, static_cast<double>(s.spans_v())};
+    default:
+      return {0.0, along};
   }
 }
 

@@ -55,7 +55,7 @@ struct Deviation_report {
   double bbox_diagonal = 0;                   ///< of the mesh's bounding box
   int samples_per_quad = 0;                   ///< k
   std::size_t samples = 0;
-  std::vector<Patch_deviation> patches;       ///< in the order of the surfaces
+  std::vector<Patch_deviation> patches;          ///< in the order of the surfaces
   std::vector<Surface_samples> surface_samples;  ///< filled only with `keep_samples(true)`
 };
 
@@ -139,12 +139,14 @@ class Mesh_distance {
 /// \tparam PatchSurface `Patch_surface` or any type with the members `patch` and `surface`, a surface
 ///   over [0, m] x [0, n] with `spans_u()`, `spans_v()` and `point(u, v)` (e.g. `Model_patch` of the
 ///   watertight model)
-template <typename FaceGraph, typename PatchSurface, typename NamedParameters = qmp::parameters::Default_named_parameters>
+template <typename FaceGraph, typename PatchSurface,
+          typename NamedParameters = qmp::parameters::Default_named_parameters>
 Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSurface>& surfaces,
                                    const NamedParameters& np = qmp::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
   const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), 8);
   const bool keep = choose_parameter(get_parameter(np, qmp::internal_np::keep_samples), false);
   if (k < 1) throw std::invalid_argument("qmp::bspline::measure_deviation: samples_per_quad must be at least 1");

@@ -15,8 +15,8 @@
 #include <qmp/bspline/parameters.h>
 #include <qmp/patch_grids.h>
 
-#include <CGAL/number_utils.h>
 #include <CGAL/boost/graph/named_params_helper.h>
+#include <CGAL/number_utils.h>
 
 #include <vector>
 
@@ -40,12 +40,14 @@ namespace bspline {
 ///
 /// \returns one surface per patch, ordered by patch id.
 /// \throws Partition_failure if a patch is not an m x n grid of quads.
-template <typename FaceGraph, typename FacePatchMap, typename NamedParameters = qmp::parameters::Default_named_parameters>
+template <typename FaceGraph, typename FacePatchMap,
+          typename NamedParameters = qmp::parameters::Default_named_parameters>
 std::vector<Patch_surface> fit_patches(const FaceGraph& g, FacePatchMap face_patch,
                                        const NamedParameters& np = qmp::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
 
   const std::vector<Patch_grid<FaceGraph>> grids = extract_patch_grids(g, face_patch);
   internal::Free_end_solver solver;  // shared: patches of equal width reuse one factorisation

@@ -133,7 +133,9 @@ Watertight_model model_topology(const FaceGraph& g, const Partition_layout<FaceG
   return model;
 }
 
-inline Point_3 project_out(const Point_3& d, const Point_3& unit_normal) { return d - d.dot(unit_normal) * unit_normal; }
+inline Point_3 project_out(const Point_3& d, const Point_3& unit_normal) {
+  return d - d.dot(unit_normal) * unit_normal;
+}
 
 // The vertex w0 that continues the edge (w1, v) straight through v, if the mesh is regular there.
 template <typename FaceGraph>
@@ -169,13 +171,15 @@ bool straight_continuation(const FaceGraph& g, typename boost::graph_traits<Face
 ///     its edges is a feature curve: left sharp (default 0.4) \cgalParamNEnd
 /// \cgalNamedParamsEnd
 /// \throws Partition_failure if a patch is not an m x n grid of quads.
-template <typename FaceGraph, typename FacePatchMap, typename NamedParameters = qmp::parameters::Default_named_parameters>
+template <typename FaceGraph, typename FacePatchMap,
+          typename NamedParameters = qmp::parameters::Default_named_parameters>
 Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
                                 const NamedParameters& np = qmp::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
   using GT = boost::graph_traits<FaceGraph>;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
   const double feature_angle = choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), 0.4);
   const auto vim = CGAL::get_initialized_vertex_index_map(g);
 
@@ -213,7 +217,10 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
   }
   // One tangent plane at each junction inside the mesh where only smooth chains meet.
   {
-    struct End { std::size_t chain; bool last; };
+    struct End {
+      std::size_t chain;
+      bool last;
+    };
     std::map<std::size_t, std::vector<std::pair<std::size_t, int>>> corners_at;  // (patch, corner)
     for (std::size_t p = 0; p < model.patches.size(); ++p)
       for (int k = 0; k < 4; ++k) corners_at[model.patches[p].corners[k]].push_back({p, k});
@@ -225,7 +232,8 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     for (const auto& entry : ends) {
       const std::size_t v = entry.first;
       bool smooth = frame.smooth[v] != 0;
-      for (const End& e : entry.second) smooth = smooth && !model.chains[e.chain].feature && !model.chains[e.chain].on_border();
+      for (const End& e : entry.second)
+        smooth = smooth && !model.chains[e.chain].feature && !model.chains[e.chain].on_border();
       if (!smooth) continue;
       std::vector<Point_3> lines;
       for (const End& e : entry.second)
@@ -253,19 +261,34 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       bool proper = true;
       for (const auto& corner : corners_at[v]) {
         const Model_patch& mp = model.patches[corner.first];
-        auto start = [&](int s) { const Model_side_piece& p = mp.sides[s].front(); return p.reversed ? Point_3(-d1[p.chain]) : d0[p.chain]; };
-        auto end = [&](int s) { const Model_side_piece& p = mp.sides[s].back(); return p.reversed ? Point_3(-d0[p.chain]) : d1[p.chain]; };
+        auto start = [&](int s) {
+          const Model_side_piece& p = mp.sides[s].front();
+          return p.reversed ? Point_3(-d1[p.chain]) : d0[p.chain];
+        };
+        auto end = [&](int s) {
+          const Model_side_piece& p = mp.sides[s].back();
+          return p.reversed ? Point_3(-d0[p.chain]) : d1[p.chain];
+        };
         Point_3 tu, tv;
         switch (corner.second) {
-          case 0: tu = start(0), tv = start(3); break;
-          case 1: tu = end(0), tv = start(1); break;
-          case 2: tu = end(2), tv = end(1); break;
-          default: tu = start(2), tv = end(3); break;
+          case 0:
+            tu = start(0), tv = start(3);
+            break;
+          case 1:
+            tu = end(0), tv = start(1);
+            break;
+          case 2:
+            tu = end(2), tv = end(1);
+            break;
+          default:
+            tu = start(2), tv = end(3);
+            break;
         }
         if (!(tu.cross(tv).dot(normal) > 0.1 * tu.norm() * tv.norm())) proper = false;
       }
       if (!proper) {
-        for (std::size_t i = 0; i < entry.second.size(); ++i) (entry.second[i].last ? d1 : d0)[entry.second[i].chain] = saved[i];
+        for (std::size_t i = 0; i < entry.second.size(); ++i)
+          (entry.second[i].last ? d1 : d0)[entry.second[i].chain] = saved[i];
         continue;
       }
       frame.plane[v] = normal;
@@ -296,19 +319,26 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       const int length = side % 2 == 0 ? m : n, far = side % 2 == 0 ? n : m;
       auto q = [&](int t, int k) -> const Point_3& {  // k-th grid point inward from side vertex t
         switch (side) {
-          case 0: return P[get(vim, grid.vertex(t, k))];
-          case 1: return P[get(vim, grid.vertex(m - k, t))];
-          case 2: return P[get(vim, grid.vertex(t, n - k))];
-          default: return P[get(vim, grid.vertex(k, t))];
+          case 0:
+            return P[get(vim, grid.vertex(t, k))];
+          case 1:
+            return P[get(vim, grid.vertex(m - k, t))];
+          case 2:
+            return P[get(vim, grid.vertex(t, n - k))];
+          default:
+            return P[get(vim, grid.vertex(k, t))];
         }
       };
       const double ccw = side < 2 ? 1.0 : -1.0;
       for (int t = 1; t < length; ++t) {
-        const std::size_t v = get(vim, side == 0 ? grid.vertex(t, 0) : side == 1 ? grid.vertex(m, t)
-                                                 : side == 2 ? grid.vertex(t, n) : grid.vertex(0, t));
+        const std::size_t v = get(vim, side == 0   ? grid.vertex(t, 0)
+                                       : side == 1 ? grid.vertex(m, t)
+                                       : side == 2 ? grid.vertex(t, n)
+                                                   : grid.vertex(0, t));
         const Point_3 plane = frame.plane[v];
         if (plane.squaredNorm() == 0) continue;
-        const Point_3 inward = far >= 2 ? Point_3(0.5 * (-3 * q(t, 0) + 4 * q(t, 1) - q(t, 2))) : Point_3(q(t, 1) - q(t, 0));
+        const Point_3 inward =
+            far >= 2 ? Point_3(0.5 * (-3 * q(t, 0) + 4 * q(t, 1) - q(t, 2))) : Point_3(q(t, 1) - q(t, 0));
         const Point_3 along = ccw * (q(t + 1, 0) - q(t - 1, 0));
         const Point_3 w = plane.cross(along);
         const Point_3 projected = internal::project_out(inward, plane);
@@ -328,10 +358,14 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     auto at = [&](int i, int j) -> const Point_3& { return P[get(vim, grid.vertex(i, j))]; };
     auto side_vertex = [&](int side, int t) -> std::size_t {
       switch (side) {
-        case 0: return get(vim, grid.vertex(t, 0));
-        case 1: return get(vim, grid.vertex(m, t));
-        case 2: return get(vim, grid.vertex(t, n));
-        default: return get(vim, grid.vertex(0, t));
+        case 0:
+          return get(vim, grid.vertex(t, 0));
+        case 1:
+          return get(vim, grid.vertex(m, t));
+        case 2:
+          return get(vim, grid.vertex(t, n));
+        default:
+          return get(vim, grid.vertex(0, t));
       }
     };
     // Tangents of a piece at its start and end, along the side.
@@ -365,10 +399,14 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       const int far = side % 2 == 0 ? n : m;
       auto q = [&](int k) -> const Point_3& {  // k-th grid point inward from the side
         switch (side) {
-          case 0: return at(t, k);
-          case 1: return at(m - k, t);
-          case 2: return at(t, n - k);
-          default: return at(k, t);
+          case 0:
+            return at(t, k);
+          case 1:
+            return at(m - k, t);
+          case 2:
+            return at(t, n - k);
+          default:
+            return at(k, t);
         }
       };
       Point_3 d = far >= 2 ? Point_3(0.5 * (-3 * q(0) + 4 * q(1) - q(2))) : Point_3(q(1) - q(0));
@@ -431,7 +469,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nvp, 3 * nu);
     for (int a = 0; a < nu; ++a) {
       for (int j = 0; j <= n; ++j)
-        rhs.block<1, 3>(j, 3 * a) = a == 0 ? Eigen::RowVector3d(at(0, j).transpose())
+        rhs.block<1, 3>(j, 3 * a) = a == 0        ? Eigen::RowVector3d(at(0, j).transpose())
                                     : a == nu - 1 ? Eigen::RowVector3d(at(m, j).transpose())
                                                   : Eigen::RowVector3d(rows_c.block<1, 3>(a, 3 * j));
       rhs.block<1, 3>(n + 1, 3 * a) = tangent_c.block<1, 3>(a, 0);
@@ -444,7 +482,8 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     columns.block(0, 3 * (nu - 1), nvp, 3) = sys_right.solve(rhs.block(0, 3 * (nu - 1), nvp, 3));
     std::vector<Point_3> poles(static_cast<std::size_t>(nu) * nvp);
     for (int b = 0; b < nvp; ++b)
-      for (int a = 0; a < nu; ++a) poles[static_cast<std::size_t>(b) * nu + a] = columns.block<1, 3>(b, 3 * a).transpose();
+      for (int a = 0; a < nu; ++a)
+        poles[static_cast<std::size_t>(b) * nu + a] = columns.block<1, 3>(b, 3 * a).transpose();
     mp.surface = Bspline_surface(sys_u.knots(), sys_v.knots(), std::move(poles));
   }
   return model;
@@ -453,12 +492,14 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
 /// The topology of the watertight model (chains with feature flags, patch sides) without curves
 /// or surfaces: what `measure_continuity()` needs to measure other surfaces, e.g. those of
 /// `fit_patches()`, on the same partition. Named parameters as `fit_watertight()`.
-template <typename FaceGraph, typename FacePatchMap, typename NamedParameters = qmp::parameters::Default_named_parameters>
+template <typename FaceGraph, typename FacePatchMap,
+          typename NamedParameters = qmp::parameters::Default_named_parameters>
 Watertight_model model_topology(const FaceGraph& g, FacePatchMap face_patch,
                                 const NamedParameters& np = qmp::parameters::default_values()) {
   using CGAL::parameters::choose_parameter;
   using CGAL::parameters::get_parameter;
-  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point), get_const_property_map(CGAL::vertex_point, g));
+  const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
+                                    get_const_property_map(CGAL::vertex_point, g));
   const double feature_angle = choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), 0.4);
   internal::Watertight_frame frame;
   return internal::model_topology(g, compute_partition_layout(g, face_patch), vpm, feature_angle, frame);
@@ -492,8 +533,13 @@ struct Continuity_report {
 template <typename SurfaceOf>
 Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf surface_of, double bbox_diagonal,
                                      int samples_per_edge = 8) {
-  if (samples_per_edge < 1) throw std::invalid_argument("qmp::bspline::measure_continuity: samples_per_edge must be at least 1");
-  struct Occurrence { std::size_t patch; int side; Model_side_piece piece; };
+  if (samples_per_edge < 1)
+    throw std::invalid_argument("qmp::bspline::measure_continuity: samples_per_edge must be at least 1");
+  struct Occurrence {
+    std::size_t patch;
+    int side;
+    Model_side_piece piece;
+  };
   std::vector<std::vector<Occurrence>> where(model.chains.size());
   for (std::size_t p = 0; p < model.patches.size(); ++p)
     for (int s = 0; s < 4; ++s)
@@ -508,9 +554,12 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
     const Model_chain& mc = model.chains[c];
     const double edges = static_cast<double>(mc.vertices.size() - 1);
     const bool has_curve = !mc.curve.poles().empty();
-    if (mc.on_border()) ++r.border_chains;
-    else if (mc.feature) ++r.feature_chains;
-    else ++r.smooth_chains;
+    if (mc.on_border())
+      ++r.border_chains;
+    else if (mc.feature)
+      ++r.feature_chains;
+    else
+      ++r.smooth_chains;
     const int count = samples_per_edge * static_cast<int>(edges);
     for (int k = 0; k <= count; ++k) {
       const double t = static_cast<double>(k) / samples_per_edge;
@@ -549,7 +598,8 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
         const bool planes = mc.tangent_plane.size() == mc.vertices.size();
         if (k % samples_per_edge == 0 && (!planes || mc.tangent_plane[k / samples_per_edge]))
           r.max_normal_jump_smooth_at_vertices = std::max(r.max_normal_jump_smooth_at_vertices, angle);
-        const bool near_corner = planes && ((t < 1 && !mc.tangent_plane[0]) || (t > last - 1 && !mc.tangent_plane[last]));
+        const bool near_corner =
+            planes && ((t < 1 && !mc.tangent_plane[0]) || (t > last - 1 && !mc.tangent_plane[last]));
         if (!near_corner) r.max_normal_jump_smooth_interior = std::max(r.max_normal_jump_smooth_interior, angle);
         sum_smooth += angle;
         ++count_smooth;
@@ -563,9 +613,11 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
 }
 
 /// The continuity of the watertight model's own surfaces.
-inline Continuity_report measure_continuity(const Watertight_model& model, double bbox_diagonal, int samples_per_edge = 8) {
-  return measure_continuity(model, [&model](std::size_t p) -> const Bspline_surface& { return model.patches[p].surface; },
-                            bbox_diagonal, samples_per_edge);
+inline Continuity_report measure_continuity(const Watertight_model& model, double bbox_diagonal,
+                                            int samples_per_edge = 8) {
+  return measure_continuity(
+      model, [&model](std::size_t p) -> const Bspline_surface& { return model.patches[p].surface; }, bbox_diagonal,
+      samples_per_edge);
 }
 
 }  // namespace bspline

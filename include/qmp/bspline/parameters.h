@@ -68,8 +68,8 @@ samples_per_quad(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>
 
 /// `keep_samples(b)` followed by the parameters of the pack `np`.
 template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::keep_samples_t, CGAL::Named_function_parameters<T, Tag, Base>>
-keep_samples(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+Named_parameters<K, qmp::internal_np::keep_samples_t, CGAL::Named_function_parameters<T, Tag, Base>> keep_samples(
+    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
   return {k, np};
 }
 

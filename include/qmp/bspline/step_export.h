@@ -47,8 +47,8 @@ void write_IGES(const std::string& file, const std::vector<Patch_surface>& surfa
 /// What the B-rep of a watertight model is made of, as written.
 struct Brep_summary {
   std::size_t solids = 0, shells = 0, faces = 0, edges = 0, vertices = 0;
-  bool valid = false;           ///< `BRepCheck_Analyzer` finds the shape valid
-  std::size_t free_edges = 0;   ///< edges of one face only (`ShapeAnalysis_FreeBounds`)
+  bool valid = false;             ///< `BRepCheck_Analyzer` finds the shape valid
+  std::size_t free_edges = 0;     ///< edges of one face only (`ShapeAnalysis_FreeBounds`)
   std::size_t border_chains = 0;  ///< the model's chains on the mesh border: the expected free edges
 };
 

@@ -372,7 +372,8 @@ class Region_checker {
   /// The faces of the region of face `f`.
   std::vector<int> region_of(int f) {
     std::vector<int> faces;
-    flood_region(m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), faces, stack_);
+    flood_region(
+        m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), faces, stack_);
     return faces;
   }
 
@@ -386,7 +387,8 @@ class Region_checker {
     for (int f0 : faces) {
       if (face_stamp_[f0] != member) continue;
       parts.emplace_back();
-      flood_region(m_, f0, [this](int e) { return separates_edge(e); }, face_stamp_, done, parts.back(), stack_);
+      flood_region(
+          m_, f0, [this](int e) { return separates_edge(e); }, face_stamp_, done, parts.back(), stack_);
     }
     return parts;
   }

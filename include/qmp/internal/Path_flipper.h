@@ -247,11 +247,11 @@ class Path_flipper {
       const Path_record& r = s_.paths[freed[i]];
       after += path_cost(r);
       // what the freed particle went through, and where it stopped
-      footprint_.insert(footprint_.end(), r.vertices.begin() + static_cast<std::ptrdiff_t>(resumed_from[i]), r.vertices.end());
+      footprint_.insert(footprint_.end(), r.vertices.begin() + static_cast<std::ptrdiff_t>(resumed_from[i]),
+                        r.vertices.end());
     }
     return after - before;
   }
-
 
   void undo() { s_.undo_changes(); }
   void commit() { s_.commit_changes(); }
@@ -285,7 +285,8 @@ class Path_flipper {
     if (changed_stamp_.size() != static_cast<std::size_t>(m_.number_of_vertices()))
       changed_stamp_.assign(m_.number_of_vertices(), 0);
     ++stamp_;
-    s_.for_each_changed_edge([&](int e) { changed_stamp_[m_.target[2 * e]] = changed_stamp_[m_.target[2 * e + 1]] = stamp_; });
+    s_.for_each_changed_edge(
+        [&](int e) { changed_stamp_[m_.target[2 * e]] = changed_stamp_[m_.target[2 * e + 1]] = stamp_; });
     s_.for_each_changed_vertex([&](int v) { changed_stamp_[v] = stamp_; });
     for (auto it = cache_.begin(); it != cache_.end();) {
       const std::vector<int>& f = it->second.footprint;
@@ -316,7 +317,7 @@ class Path_flipper {
   Region_checker checker_;
   std::vector<std::vector<int>> ending_at_;
   std::vector<int> touched_edges_;  // edges the operation released (truncated, or taken back)
-  std::vector<int> footprint_;  // vertices the last apply() read or changed
+  std::vector<int> footprint_;      // vertices the last apply() read or changed
   std::unordered_map<std::uint64_t, Cached> cache_;
   std::vector<unsigned> changed_stamp_;
   unsigned stamp_ = 0;

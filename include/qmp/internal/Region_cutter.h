@@ -138,7 +138,8 @@ std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, c
   Region_cutter cutter(m, state);
   const std::size_t paths_before = state.paths.size();
   std::vector<int> label;
-  const int n = label_regions(m, [&](int e) { return cutter.separates_edge(e); }, label);
+  const int n = label_regions(
+      m, [&](int e) { return cutter.separates_edge(e); }, label);
   std::vector<std::vector<int>> regions(n);
   for (int f = 0; f < m.number_of_faces(); ++f) regions[label[f]].push_back(f);
   std::vector<std::vector<int>> work;

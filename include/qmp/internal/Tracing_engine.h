@@ -135,8 +135,7 @@ class Tracing_engine {
       }
       // p and q meet inside the edge: the one that entered it first keeps it.
       const Particle &pp = particles_[p], &pq = particles_[q];
-      const bool p_keeps = pp.departure != pq.departure ? pp.departure < pq.departure
-                                                        : prefer_(pp.path, pq.path);
+      const bool p_keeps = pp.departure != pq.departure ? pp.departure < pq.departure : prefer_(pp.path, pq.path);
       const int keeper = p_keeps ? p : q, loser = p_keeps ? q : p;
       complete_edge(keeper, p_keeps ? t : pq.arrival);
       state_.path_to_change(particles_[loser].path).lost_halfedge = particles_[loser].halfedge;
@@ -149,7 +148,7 @@ class Tracing_engine {
     if (mesh_.on_border[v] || state_.is_traced(v)) {
       // Every trace so far happened at a time <= t, and arrivals at (t, v) are all in this group:
       // a traced vertex was traced before.
-      const Path_end end = mesh_.on_border[v]         ? Path_end::boundary
+      const Path_end end = mesh_.on_border[v]          ? Path_end::boundary
                            : mesh_.is_extraordinary(v) ? Path_end::extraordinary
                                                        : Path_end::t_junction;
       mark_traced(v, t);

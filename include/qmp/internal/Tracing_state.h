@@ -4,8 +4,8 @@
 #ifndef QMP_INTERNAL_TRACING_STATE_H
 #define QMP_INTERNAL_TRACING_STATE_H
 
-#include <qmp/motorcycle_tracing.h>
 #include <qmp/internal/Quad_topology.h>
+#include <qmp/motorcycle_tracing.h>
 
 #include <limits>
 #include <utility>
@@ -20,9 +20,9 @@ struct Path_record {
   std::vector<double> times;  // exact integers under Constant_speed (below 2^53)
   Path_kind kind = Path_kind::extraordinary;
   Path_end end = Path_end::running;
-  int first_halfedge = -1;  // the seed edge, from the seed vertex
-  int lost_halfedge = -1;   // for a particle stopped inside an edge kept by the other one: that edge,
-                            // from the path's last vertex (path flipping resumes it from there)
+  int first_halfedge = -1;      // the seed edge, from the seed vertex
+  int lost_halfedge = -1;       // for a particle stopped inside an edge kept by the other one: that edge,
+                                // from the path's last vertex (path flipping resumes it from there)
   std::size_t fixed_edges = 0;  // leading edges that are a feature curve: never flipped nor removed
   bool free_end = false;        // a feature curve whose particle starts at its last vertex
 
