@@ -19,30 +19,10 @@ using namespace qmp_test;
 
 namespace {
 
-std::filesystem::path bench_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("qmp_bench_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
+std::filesystem::path bench_dir() { return scratch_dir("bench"); }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Bench_run {
-  int status;
-  std::string out, err;
-};
-
-Bench_run run_bench(const std::string& arguments) {
-  const auto d = bench_dir();
-  const std::string command = std::string(QMP_BENCH) + " " + arguments + " --quiet >" + (d / "stdout").string() +
-                              " 2>" + (d / "stderr").string();
-  const int raw = std::system(command.c_str());
-  return Bench_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(d / "stdout"), slurp(d / "stderr")};
+Command_run run_bench(const std::string& arguments) {
+  return run_command(std::string(QMP_BENCH) + " " + arguments + " --quiet", bench_dir());
 }
 
 qmp::Method method_of(const std::string& name) {
@@ -55,7 +35,7 @@ qmp::Method method_of(const std::string& name) {
 }  // namespace
 
 TEST(Bench, GivesTheLibrarysPartition) {
-  const Bench_run r = run_bench("builtin:bracket --format json --no-fit");
+  const Command_run r = run_bench("builtin:bracket --format json --no-fit");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json doc = nlohmann::json::parse(r.out);
   ASSERT_EQ(doc["meshes"].size(), 1u);
@@ -91,7 +71,7 @@ TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
   ASSERT_EQ(run_bench(common + " -o " + (d / "all.json").string()).status, 0);
   ASSERT_EQ(run_bench(common + " --shard 0/2 -o " + (d / "s0.json").string()).status, 0);
   ASSERT_EQ(run_bench(common + " --shard 1/2 --jobs 2 -o " + (d / "s1.json").string()).status, 0);
-  const Bench_run merged =
+  const Command_run merged =
       run_bench("--from-json " + (d / "s1.json").string() + " " + (d / "s0.json").string() + " --format json");
   ASSERT_EQ(merged.status, 0) << merged.err;
   const nlohmann::json one = nlohmann::json::parse(slurp(d / "all.json")), both = nlohmann::json::parse(merged.out);
@@ -106,8 +86,8 @@ TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
             << a["mesh"] << " " << method << " " << field;
   }
   // the CSV of the merge has the rows of one run, in its order
-  const Bench_run csv_one = run_bench("--from-json " + (d / "all.json").string() + " --format csv");
-  const Bench_run csv_merged =
+  const Command_run csv_one = run_bench("--from-json " + (d / "all.json").string() + " --format csv");
+  const Command_run csv_merged =
       run_bench("--from-json " + (d / "s0.json").string() + " " + (d / "s1.json").string() + " --format csv");
   ASSERT_EQ(csv_one.status, 0);
   ASSERT_EQ(csv_merged.status, 0);
@@ -123,7 +103,7 @@ TEST(Bench, ShardsMergeIntoTheTableOfOneRun) {
 TEST(Bench, MergeRefusesAMeshTwice) {
   const auto d = bench_dir();
   ASSERT_EQ(run_bench("builtin:bracket --methods mcg --no-fit --format json -o " + (d / "b.json").string()).status, 0);
-  const Bench_run r = run_bench("--from-json " + (d / "b.json").string() + " " + (d / "b.json").string());
+  const Command_run r = run_bench("--from-json " + (d / "b.json").string() + " " + (d / "b.json").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("builtin:bracket"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("another file"), std::string::npos) << r.err;
@@ -132,7 +112,7 @@ TEST(Bench, MergeRefusesAMeshTwice) {
 TEST(Bench, FromJsonOfSomethingElseFailsClearly) {
   const auto d = bench_dir();
   std::ofstream(d / "other.json") << "{\"meshes_missing\": 1}";
-  const Bench_run r = run_bench("--from-json " + (d / "other.json").string());
+  const Command_run r = run_bench("--from-json " + (d / "other.json").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("not a qmp_bench --format json output"), std::string::npos) << r.err;
 }

@@ -18,30 +18,12 @@ using namespace qmp_test;
 
 namespace {
 
-struct Cli_run {
-  int status;
-  std::string out, err;
-};
+using Cli_run = Command_run;
 
-std::filesystem::path scratch_dir() {
-  const auto d = std::filesystem::temp_directory_path() / ("qmp_cli_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::filesystem::path scratch_dir() { return qmp_test::scratch_dir("cli"); }
 
 Cli_run run_qmp(const std::string& arguments) {
-  const auto d = scratch_dir();
-  const std::string command =
-      std::string(QMP_CLI) + " " + arguments + " >" + (d / "stdout").string() + " 2>" + (d / "stderr").string();
-  const int raw = std::system(command.c_str());
-  return Cli_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(d / "stdout"), slurp(d / "stderr")};
+  return run_command(std::string(QMP_CLI) + " " + arguments, scratch_dir());
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #define QMP_DOCS_WITH_BSPLINE 1
 #endif
 
+#include "test_support.h"
+
 #include <qmp/generators.h>
 
 #include <CGAL/Surface_mesh/IO/OFF.h>
@@ -29,16 +31,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using qmp_test::slurp;
 
 const fs::path source_dir = QMP_SOURCE_DIR;
 const std::vector<std::string> documents{"README.md", "doc/user_manual.md", "doc/report.md", "doc/bspline.md"};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Block {
   std::string language, text;

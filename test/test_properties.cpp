@@ -78,15 +78,7 @@ const qmp_fuzz::internal::Method_case (&methods())[5] { return qmp_fuzz::interna
 
 Result run(const Mesh& m, const qmp_fuzz::internal::Method_case& c) {
   qmp::Motorcycle_graph<Mesh> mg(m);
-  mg.add_extraordinary_seeds();
-  if (c.method == qmp::Method::fc) mg.add_feature_curves();
-  if (c.method == qmp::Method::mcg)
-    mg.trace();
-  else
-    mg.trace(qmp::Dihedral_speed());
-  mg.cut_non_disk_regions();
-  if (c.method == qmp::Method::pf || c.method == qmp::Method::fc) mg.flip_paths();
-  if (c.remove_flat) mg.remove_flat_paths();
+  qmp::run_partition_stages(mg, qmp::parameters::method(c.method).remove_flat_paths(c.remove_flat));
   Result r;
   mg.patch_labels(r.labels);
   for (const auto& p : mg.paths()) {

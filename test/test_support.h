@@ -12,14 +12,48 @@
 #include <boost/property_map/function_property_map.hpp>
 
 #include <array>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace qmp_test {
+
+/// The contents of the file `p` ("" if it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A scratch folder of this test process, `name` distinguishing the suites.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("qmp_" + name + "_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// What a command printed and its exit status (-1 if it did not exit).
+struct Command_run {
+  int status;
+  std::string out, err;
+};
+
+/// Runs `command` through the shell, its outputs captured in files of `scratch`.
+inline Command_run run_command(const std::string& command, const std::filesystem::path& scratch) {
+  const std::string line = command + " >" + (scratch / "stdout").string() + " 2>" + (scratch / "stderr").string();
+  const int raw = std::system(line.c_str());
+  return Command_run{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(scratch / "stdout"), slurp(scratch / "stderr")};
+}
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;

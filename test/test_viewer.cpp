@@ -16,19 +16,14 @@
 
 namespace {
 
+using qmp_test::slurp;
+
 using Json = nlohmann::json;
 
 std::filesystem::path scratch() {
   const auto d = std::filesystem::temp_directory_path() / ("qmp_viewer_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 int run(const std::string& command) {
