@@ -11,6 +11,8 @@
 #include <CGAL/boost/graph/generators.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <boost/math/constants/constants.hpp>
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -84,26 +86,38 @@ void make_bracket(PolygonMesh& mesh, int k = 4) {
   make_polycube(mesh, voxels, k);
 }
 
+namespace internal {
+
+// A grid of `around` x `along` quads whose rows close around (a tube); with `closed` its columns
+// close too (a torus). `point_of(i, j)` places vertex (i, j).
+template <typename PolygonMesh, typename PointOf>
+void make_tube(PolygonMesh& mesh, int around, int along, bool closed, const PointOf& point_of) {
+  using Point = typename boost::property_traits<
+      typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
+  const int rows = closed ? along : along + 1;
+  std::vector<Point> points;
+  std::vector<std::array<std::size_t, 4>> quads;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < rows; ++j) points.push_back(point_of(i, j));
+  auto id = [&](int i, int j) { return static_cast<std::size_t>(((i + around) % around) * rows + (j + rows) % rows); };
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j < along; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  clear(mesh);
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mesh);
+}
+
+}  // namespace internal
+
 /// A closed torus of `around` x `along` quads, radii `R` > `r`: no extraordinary vertex at all.
 template <typename PolygonMesh>
 void make_torus(PolygonMesh& mesh, int around, int along, double R = 3.0, double r = 1.0) {
   using Point = typename boost::property_traits<
       typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
-  std::vector<Point> points;
-  std::vector<std::array<std::size_t, 4>> quads;
-  const double two_pi = 6.283185307179586;
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < along; ++j) {
-      const double u = two_pi * i / around, v = two_pi * j / along;
-      points.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
-    }
-  auto id = [&](int i, int j) {
-    return static_cast<std::size_t>(((i + around) % around) * along + (j + along) % along);
-  };
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < along; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-  clear(mesh);
-  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mesh);
+  const double two_pi = 2 * boost::math::constants::pi<double>();
+  internal::make_tube(mesh, around, along, true, [&](int i, int j) {
+    const double u = two_pi * i / around, v = two_pi * j / along;
+    return Point((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+  });
 }
 
 /// An open cylinder of `around` x `along` quads: two border loops, no extraordinary vertex.
@@ -111,18 +125,10 @@ template <typename PolygonMesh>
 void make_cylinder(PolygonMesh& mesh, int around, int along, double radius = 1.0, double height = 2.0) {
   using Point = typename boost::property_traits<
       typename boost::property_map<PolygonMesh, CGAL::vertex_point_t>::type>::value_type;
-  std::vector<Point> points;
-  std::vector<std::array<std::size_t, 4>> quads;
-  const double two_pi = 6.283185307179586;
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j <= along; ++j)
-      points.emplace_back(radius * std::cos(two_pi * i / around), radius * std::sin(two_pi * i / around),
-                          height * j / along);
-  auto id = [&](int i, int j) { return static_cast<std::size_t>(((i + around) % around) * (along + 1) + j); };
-  for (int i = 0; i < around; ++i)
-    for (int j = 0; j < along; ++j) quads.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-  clear(mesh);
-  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, quads, mesh);
+  const double two_pi = 2 * boost::math::constants::pi<double>();
+  internal::make_tube(mesh, around, along, false, [&](int i, int j) {
+    return Point(radius * std::cos(two_pi * i / around), radius * std::sin(two_pi * i / around), height * j / along);
+  });
 }
 
 namespace internal {

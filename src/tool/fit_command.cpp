@@ -11,6 +11,7 @@
 #include <qmp/bspline/fit_patches.h>
 #include <qmp/bspline/fit_watertight.h>
 #include <qmp/patch_grids.h>
+#include <boost/math/constants/constants.hpp>
 #ifdef QMP_WITH_OCCT
 #include <qmp/bspline/step_export.h>
 #endif
@@ -107,7 +108,7 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
       o.watertight = kind == "watertight";
     } else if (a == "--feature-angle") {
       o.feature_angle = parse_number(a, value());
-      if (!(o.feature_angle > 0 && o.feature_angle < 3.14159265358979323846))
+      if (!(o.feature_angle > 0 && o.feature_angle < boost::math::constants::pi<double>()))
         throw Usage_error("--feature-angle must be in (0, pi) radians");
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));

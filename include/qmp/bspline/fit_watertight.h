@@ -39,6 +39,7 @@
 #include <qmp/bspline/Watertight_model.h>
 #include <qmp/bspline/parameters.h>
 #include <qmp/partition_layout.h>
+#include <boost/math/constants/constants.hpp>
 
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/iterator.h>
@@ -547,7 +548,7 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
   Continuity_report r;
   r.bbox_diagonal = bbox_diagonal;
   r.samples_per_edge = samples_per_edge;
-  constexpr double degrees = 180 / 3.14159265358979323846;
+  const double degrees = 180 / boost::math::constants::pi<double>();
   double sum_smooth = 0, sum_feature = 0;
   std::size_t count_smooth = 0, count_feature = 0;
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
