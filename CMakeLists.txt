@@ -76,6 +76,7 @@ target_include_directories(qmp_common INTERFACE ${PROJECT_SOURCE_DIR}/src/common
 if(QMP_BUILD_CLI)
   add_subdirectory(src/tool)
   target_link_libraries(qmp_cli PRIVATE qmp_common)
+  target_link_libraries(qmp_html_view PUBLIC qmp_common)  # it includes the tool's cli_common.h
 endif()
 
 # --- tests ---------------------------------------------------------------------

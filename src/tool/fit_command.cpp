@@ -129,15 +129,9 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
   if (!o.step.empty() || !o.iges.empty())
     throw Usage_error("--step and --iges need OpenCASCADE, and this qmp was built without it");
 #endif
-  // Two outputs on one path, or an output on the input, would silently lose a file.
-  std::set<std::string> paths;
-  for (const std::string* f : {&o.report, &o.surfaces, &o.sampled, &o.step, &o.iges, &o.html}) {
-    if (f->empty()) continue;
-    const std::string p = std::filesystem::absolute(*f).lexically_normal().string();
-    if (p == std::filesystem::absolute(o.input).lexically_normal().string())
-      throw Usage_error("output " + *f + " would overwrite the input");
-    if (!paths.insert(p).second) throw Usage_error("two outputs are the same file: " + *f);
-  }
+  // Two outputs on one file, or an output on the input, would silently lose a file (files are
+  // compared, not names; read-only files and missing folders are refused before computing).
+  check_outputs(o.input, {o.report, o.surfaces, o.sampled, o.step, o.iges, o.html});
   return o;
 }
 
@@ -431,19 +425,21 @@ int run_fit(const std::vector<std::string>& args) {
   lap("continuity");
   const std::size_t patch_count = o.watertight ? model.patches.size() : surfaces.size();
 
+  // the summary, printed once the outputs are in place
+  std::ostringstream summary;
   if (!o.quiet) {
-    std::cout << o.input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads; method "
-              << partition.method << ": " << patch_count << " patches, one bicubic B-spline surface each ("
-              << (o.watertight ? "watertight" : "uniform, each fitted alone") << ")\n"
-              << "deviation from the mesh (" << d.samples << " samples, " << d.samples_per_quad << " x "
-              << d.samples_per_quad << " per quad): max " << d.max << " (" << d.max_relative
-              << " of the bounding-box diagonal), rms " << d.rms << " (" << d.rms_relative << ")\n"
-              << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
-              << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
-              << "), max normal jump on smooth ones " << c.max_normal_jump_smooth << " deg (away from feature corners "
-              << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices
-              << ", mean " << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature
-              << " (mean " << c.mean_normal_jump_feature << ")\n";
+    summary << o.input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads; method "
+            << partition.method << ": " << patch_count << " patches, one bicubic B-spline surface each ("
+            << (o.watertight ? "watertight" : "uniform, each fitted alone") << ")\n"
+            << "deviation from the mesh (" << d.samples << " samples, " << d.samples_per_quad << " x "
+            << d.samples_per_quad << " per quad): max " << d.max << " (" << d.max_relative
+            << " of the bounding-box diagonal), rms " << d.rms << " (" << d.rms_relative << ")\n"
+            << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
+            << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
+            << "), max normal jump on smooth ones " << c.max_normal_jump_smooth << " deg (away from feature corners "
+            << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices
+            << ", mean " << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature
+            << " (mean " << c.mean_normal_jump_feature << ")\n";
   }
 
   std::vector<Staged_file> staged;
@@ -480,9 +476,9 @@ int run_fit(const std::vector<std::string>& args) {
         const qmp::bspline::Brep_summary b = write_model(path);
         cad[key] = brep_json(b, ms_since(start));
         if (!o.quiet)
-          std::cout << target << ": " << b.solids << " solids, " << b.shells << " shells, " << b.faces << " faces, "
-                    << b.edges << " edges, valid: " << (b.valid ? "yes" : "no") << ", free edges: " << b.free_edges
-                    << " (mesh border: " << b.border_chains << " chains)\n";
+          summary << target << ": " << b.solids << " solids, " << b.shells << " shells, " << b.faces << " faces, "
+                  << b.edges << " edges, valid: " << (b.valid ? "yes" : "no") << ", free edges: " << b.free_edges
+                  << " (mesh border: " << b.border_chains << " chains)\n";
       } else {
         write_surfaces(path);
         cad[key] = {{"faces", surfaces.size()}, {"shells", 0}, {"ms", ms_since(start)}};
@@ -501,6 +497,7 @@ int run_fit(const std::vector<std::string>& args) {
     stage(staged, o.report, json_file(o.report, j));
   }
   for (Staged_file& f : staged) f.commit();
+  std::cout << summary.str() << std::flush;
   return 0;
 }
 
