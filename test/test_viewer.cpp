@@ -133,33 +133,25 @@ TEST(Viewer, PartitionPageRendersThePatches) {
 
   const Page_run r = open_page(page, "selftest");
   SKIP_WITHOUT_CHROMIUM(r);
-  expect_rendered(r, "fc", fc["patches"].get<std::size_t>(), fc["t_junctions"].get<long>());
+  expect_rendered(r, "removal", fc["patches"].get<std::size_t>(), fc["t_junctions"].get<long>());
   EXPECT_EQ(r.status.value("extraordinary", -1L), fc["mesh"]["extraordinary_vertices"].get<long>());
-  // The stages before fc hold no paths in this report: their numbers are listed, not selectable.
+  // Without --stages the stage fc (before removal) holds no paths: its numbers are listed, not
+  // selectable.
   EXPECT_NE(r.dom.find("<tr class=\"nogeometry\""), std::string::npos);
 }
 
-// A report with the paths of every stage, composed from runs with each --method: the stage switch
-// shows each of them, with its own patches.
+// A report with the paths of every stage (--stages): the stage switch shows each of them, with its
+// own patches.
 TEST(Viewer, SwitchesBetweenStages) {
   const auto d = scratch();
   const auto off = d / "bracket.off";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
-  std::map<std::string, Json> runs;
-  for (const char* method : {"mcg", "sc", "pf", "fc"}) {
-    const auto report = d / (std::string(method) + ".json");
-    ASSERT_EQ(run_qmp("partition " + off.string() + " --method " + method + " --report " + report.string()), 0);
-    runs[method] = Json::parse(slurp(report));
-  }
-  Json multi = runs["fc"];
-  for (Json& stage : multi["stages"]) {
-    const std::string name = stage["name"];
-    if (name == "fc") continue;  // the last stage: the top-level paths
-    stage["paths"] = runs[name]["paths"];
-    stage["face_patch"] = runs[name]["face_patch"];
-  }
+  // the tool's own report with every stage's paths and patches
   const auto report = d / "stages.json", page = d / "stages.html";
-  std::ofstream(report) << multi.dump();
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --stages --report " + report.string()), 0) << slurp(d / "qmp.err");
+  std::map<std::string, Json> runs;
+  for (const Json& stage : Json::parse(slurp(report))["stages"]) runs[stage["name"].get<std::string>()] = stage;
+  ASSERT_EQ(runs.size(), 5u);
   ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0)
       << slurp(d / "qmp.err");
 

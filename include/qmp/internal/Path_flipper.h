@@ -95,8 +95,12 @@ class Path_flipper {
           }
           c.delta = it->second.rejected ? 0. : it->second.delta;
         }
-        std::stable_sort(candidates.begin(), candidates.end(),
-                         [](const Candidate& a, const Candidate& b) { return a.delta < b.delta; });
+        // Deltas that differ by rounding only (a rescaled or translated copy of the mesh has other
+        // last bits) count as equal: candidates are ordered on a grid of `improvement`, ties in
+        // the order of enumeration.
+        std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+          return std::llround(a.delta / improvement) < std::llround(b.delta / improvement);
+        });
         for (const Candidate& c : candidates) {
           if (!(c.delta < -improvement)) break;
           const double delta = apply(c);
