@@ -4,6 +4,9 @@ file(GLOB QMP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 if(NOT TARGET qmp::bspline)
   list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bspline|test_cad_")
 endif()
+if(NOT QMP_BUILD_BENCHMARKS)  # the benchmark's test runs qmp_bench
+  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
+endif()
 if(NOT QMP_BUILD_BENCHMARKS)
   list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
 endif()
