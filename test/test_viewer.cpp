@@ -104,7 +104,9 @@ void expect_rendered(const Page_run& r, const std::string& stage, std::size_t pa
   EXPECT_EQ(r.status.value("stage", ""), stage);
   EXPECT_EQ(r.status.value("patches", 0u), patches);
   // computed by the viewer from the paths, as the report counts them
-  if (t_junctions >= 0) EXPECT_EQ(r.status.value("t_junctions", -1L), t_junctions);
+  if (t_junctions >= 0) {
+    EXPECT_EQ(r.status.value("t_junctions", -1L), t_junctions);
+  }
   EXPECT_GT(r.status.value("foreground", 0.0), 0.05) << "the page looks blank: " << r.status.dump();
   EXPECT_GT(r.status.value("distinct_colours", 0), 50) << r.status.dump();
   // at least 3 of the (up to 12) largest patches show their own colour
