@@ -152,7 +152,8 @@ TEST(Viewer, SwitchesBetweenStages) {
   const auto report = d / "stages.json", page = d / "stages.html";
   ASSERT_EQ(run_qmp("partition " + off.string() + " --stages --report " + report.string()), 0) << slurp(d / "qmp.err");
   std::map<std::string, Json> runs;
-  for (const Json& stage : Json::parse(slurp(report))["stages"]) runs[stage["name"].get<std::string>()] = stage;
+  const Json staged = Json::parse(slurp(report));
+  for (const Json& stage : staged["stages"]) runs[stage["name"].get<std::string>()] = stage;
   ASSERT_EQ(runs.size(), 5u);
   ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0)
       << slurp(d / "qmp.err");
