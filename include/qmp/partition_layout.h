@@ -92,20 +92,22 @@ Partition_layout<FaceGraph> compute_partition_layout(const FaceGraph& g, FacePat
     lp.rows = pg.rows;
     const int m = pg.cols, n = pg.rows;
     lp.corners = {index(pg.vertex(0, 0)), index(pg.vertex(m, 0)), index(pg.vertex(m, n)), index(pg.vertex(0, n))};
+    // vertex t of a side, from its start: bottom (0) and top (2) along u, right (1) and left (3) along v
+    auto side_vertex = [&](int side, int t) {
+      switch (side) {
+        case 0:
+          return index(pg.vertex(t, 0));
+        case 1:
+          return index(pg.vertex(m, t));
+        case 2:
+          return index(pg.vertex(t, n));
+        default:
+          return index(pg.vertex(0, t));
+      }
+    };
     for (int side = 0; side < 4; ++side) {
       const int length = side % 2 == 0 ? m : n;
-      auto at = [&](int t) {
-        switch (side) {
-          case 0:
-            return index(pg.vertex(t, 0));
-          case 1:
-            return index(pg.vertex(m, t));
-          case 2:
-            return index(pg.vertex(t, n));
-          default:
-            return index(pg.vertex(0, t));
-        }
-      };
+      auto at = [&](int t) { return side_vertex(side, t); };
       // Counter-clockwise around the patch: bottom and right forward, top and left backward.
       const bool ccw = side < 2;
       int start = 0;
@@ -135,18 +137,6 @@ Partition_layout<FaceGraph> compute_partition_layout(const FaceGraph& g, FacePat
       }
     }
     // The polygon: bottom and right forward, then top and left backward, junctions only.
-    auto side_vertex = [&](int side, int t) {
-      switch (side) {
-        case 0:
-          return index(pg.vertex(t, 0));
-        case 1:
-          return index(pg.vertex(m, t));
-        case 2:
-          return index(pg.vertex(t, n));
-        default:
-          return index(pg.vertex(0, t));
-      }
-    };
     for (int side = 0; side < 4; ++side) {
       const int length = side % 2 == 0 ? m : n;
       for (int k = 0; k < length; ++k) {
