@@ -14,6 +14,12 @@ if(TARGET qmp::bspline)
   target_compile_definitions(qmp_bench PRIVATE QMP_WITH_BSPLINE)
 endif()
 
+# The viewer's pages (--html-dir), when the tool and its viewer are built (src/tool).
+if(TARGET qmp_html_view)
+  target_link_libraries(qmp_bench PRIVATE qmp_html_view)
+  target_compile_definitions(qmp_bench PRIVATE QMP_WITH_HTML_VIEW)
+endif()
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(qmp_micro_bench micro_bench.cpp)

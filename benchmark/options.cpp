@@ -36,6 +36,10 @@ options:
                       when k %% N == I (for job arrays; merge the JSON outputs with --from-json)
   --from-json FILE... write the tables of previous --format json outputs (no run); several files
                       are merged in the order given (a mesh in two of them is an error)
+  --html-dir DIR      write one page of the offline viewer per mesh into DIR (every method run is a
+                      stage of it: mcg, sc, pf, fc), and DIR/index.html, which links them with their
+                      numbers; with --from-json, only the index of the merged results (the pages of
+                      the runs, e.g. of the shards, written with the same DIR)
   --no-fit            skip the B-spline fitting deviation (it is measured when the fitting module is built)
   --fit-samples K     samples per quad along u and v for the deviation (default 8)
   --alpha A, --epsilon E  path cost F = -C + A D (defaults 0.4, 1.0)
@@ -139,6 +143,14 @@ bool parse_option(int argc, char** argv, int& i, Options& o) {
     o.rho = qmp_common::parse_number(a, value());
   } else if (a == "--refined-dir") {
     o.refined_dir = value();
+  } else if (a == "--html-dir") {
+    o.html_dir = value();
+    if (o.html_dir.empty()) throw std::invalid_argument("--html-dir needs a folder");
+#ifndef QMP_WITH_HTML_VIEW
+    throw std::invalid_argument(
+        "--html-dir: this qmp_bench is built without the viewer (it comes with the qmp tool, "
+        "QMP_BUILD_CLI=ON)");
+#endif
   } else if (a == "--from-json") {
     o.from_json.push_back(value());
     while (i + 1 < argc && argv[i + 1][0] != '-') o.from_json.push_back(argv[++i]);

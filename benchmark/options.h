@@ -27,6 +27,7 @@ struct Options {
   int jobs = 1;                       ///< meshes run at once (each in its own child)
   std::size_t shard = 0, shards = 1;  ///< run the cases k with k % shards == shard
   std::string refined_dir;
+  std::string html_dir;                ///< one viewer page per mesh and an index page (index.html) in this folder
   std::vector<std::string> from_json;  ///< render (and merge) previous --format json outputs instead of running
   std::string command_line;
 };

@@ -1,7 +1,8 @@
 // qmp_bench: the benchmark executable over mesh suites (benchmark/README.md).
 //
 //   qmp_bench SUITE... [--methods mcg,sc,pf,fc] [--repeat N] [--format md|csv|json] [-o FILE]
-//             [--refine 0,1,2] [--jobs N] [--shard I/N] [--no-fit] [--fit-samples K] [--no-fork]
+//             [--refine 0,1,2] [--jobs N] [--shard I/N] [--html-dir DIR] [--no-fit] [--fit-samples K]
+//             [--no-fork]
 //   qmp_bench --from-json A.json [B.json ...] [--format md|csv|json] [-o FILE]
 //
 // Every mesh runs in a child process (fork): its peak RSS (VmHWM) is its own, and a crash of one
@@ -48,9 +49,11 @@ int render_json_files(const Options& o) {
       throw std::runtime_error(file + ": not JSON: " + e.what());
     }
   }
+  const Json doc = merge_documents(documents, o.from_json);
   std::ostringstream text;
-  write_output(text, merge_documents(documents, o.from_json), o);
+  write_output(text, doc, o);
   emit(text.str(), o);
+  if (!o.html_dir.empty()) write_html_index(o.html_dir, doc);
   return 0;
 }
 
@@ -65,6 +68,7 @@ int run(const Options& o) {
   std::ostringstream text;
   write_output(text, doc, o);
   emit(text.str(), o);
+  if (!o.html_dir.empty()) write_html_index(o.html_dir, doc);
   return 0;
 }
 

@@ -18,7 +18,12 @@
 #ifdef QMP_WITH_BSPLINE
 #include <qmp/bspline/deviation.h>
 #include <qmp/bspline/fit_patches.h>
+#include <qmp/bspline/fit_watertight.h>
 #include <boost/property_map/function_property_map.hpp>
+#endif
+
+#ifdef QMP_WITH_HTML_VIEW
+#include <html_view.h>
 #endif
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -55,13 +60,18 @@ void read_timed(const std::string& file, Mesh& mesh, Json& j) {
   j["read_build_ms"] = t.build_ms;
 }
 
-std::string refined_file(const Case& c, const Options& o) {
-  if (o.refined_dir.empty())
-    return (fs::temp_directory_path() / ("qmp_bench_" + std::to_string(getpid()) + ".off")).string();
+// The case's name as a file name: letters, digits, '.' and '-' kept, anything else '_'.
+std::string file_name_of(const Case& c) {
   std::string base = c.name;
   for (char& ch : base)
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';
-  return (fs::path(o.refined_dir) / (base + ".off")).string();
+  return base;
+}
+
+std::string refined_file(const Case& c, const Options& o) {
+  if (o.refined_dir.empty())
+    return (fs::temp_directory_path() / ("qmp_bench_" + std::to_string(getpid()) + ".off")).string();
+  return (fs::path(o.refined_dir) / (file_name_of(c) + ".off")).string();
 }
 
 // The refined mesh is written to an OFF file and read back, so that reading is timed at this size
@@ -174,6 +184,41 @@ void measure_walk(const Graph& mg, Walk_times& w, Peak_rss& peak_rss) {
 }
 
 // ----------------------------------------------------------------------------------------------
+// the straight-chain bound of the feature coverage
+
+/// The share of the feature edges' dihedral weight (edges with theta > rho, as the coverage counts
+/// them) that lies on maximal straight chains of at least `min_edges` feature edges: chains that
+/// pass only through regular interior vertices, straight on, as a path does. What a partition into
+/// straight paths can reasonably cover (a chain that bends or stops at an extraordinary vertex
+/// cannot be one path).
+double straight_chain_share(const Graph& mg, double rho, std::size_t min_edges) {
+  const qmp::internal::Quad_topology& t = mg.topology();
+  const std::vector<double>& theta = mg.dihedral_angles();
+  const int ne = t.number_of_edges();
+  std::vector<char> feature(static_cast<std::size_t>(ne)), seen(static_cast<std::size_t>(ne), 0);
+  double total = 0, on_chains = 0;
+  for (int e = 0; e < ne; ++e)
+    if ((feature[e] = mg.is_feature_edge(e, rho))) total += theta[e];
+  std::vector<int> chain;
+  for (int e = 0; e < ne; ++e) {
+    if (!feature[e] || seen[e]) continue;
+    chain.assign(1, e);
+    seen[e] = 1;
+    for (int h0 : {2 * e, 2 * e + 1})
+      for (int h = h0; t.is_regular_interior(t.target[h]);) {
+        h = t.straight(h);
+        const int next_edge = qmp::internal::Quad_topology::edge(h);
+        if (!feature[next_edge] || seen[next_edge]) break;
+        seen[next_edge] = 1;
+        chain.push_back(next_edge);
+      }
+    if (chain.size() >= min_edges)
+      for (int c : chain) on_chains += theta[c];
+  }
+  return total > 0 ? on_chains / total : 1.0;
+}
+
+// ----------------------------------------------------------------------------------------------
 // one method
 
 qmp::Method method_of(const std::string& name) {
@@ -269,9 +314,32 @@ struct Method_outcome {
   Method_run run;
   Json result;
   std::vector<int> labels;
+  Json view_stage;      // with --html-dir: the method as a stage of the viewer's report (doc/report.md)
+  Json feature_curves;  // with --html-dir, for fc
 };
 
-Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, const std::string& rep,
+// The partition `mg` holds as a stage of the viewer's report: its numbers, paths (with F(W)) and labels.
+Json view_stage_json(const Graph& mg, const std::string& name, const Json& result, double ms,
+                     const std::vector<int>& labels, const Options& o) {
+  const auto cost = qmp::parameters::alpha(o.cost.alpha).epsilon(o.cost.epsilon);
+  Json paths = Json::array();
+  const std::vector<qmp::internal::Path_record>& records = mg.tracing_state().paths;
+  for (std::size_t i = 0; i < records.size(); ++i)
+    paths.push_back({{"vertices", records[i].vertices},
+                     {"kind", qmp::to_string(records[i].kind)},
+                     {"end", qmp::to_string(records[i].end)},
+                     {"cost", mg.path_cost(i, cost)}});
+  return {{"name", name},
+          {"cost", result["cost"]},
+          {"patches", result["patches"]},
+          {"t_junctions", result["t_junctions"]},
+          {"feature_coverage", result["feature_coverage"]},
+          {"ms", ms},
+          {"paths", std::move(paths)},
+          {"face_patch", labels}};
+}
+
+Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, const std::string& rep, bool view,
                           const Progress& progress, const std::function<void(const Graph&)>& after_mcg_trace) {
   Method_outcome out;
   const bool fc = name == "fc";
@@ -298,6 +366,16 @@ Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, 
   const qmp::Partition_check check = check_labels(mg, out.labels);
   out.run.check_ms = now_ms() - t0;
   out.result = method_result(mg, name, recorder, o, check);
+  if (view) {
+    // the time a user waits for: without the removal variant measured on a copy
+    const double variant_ms = recorder.variant() ? recorder.variant()->ms : 0.;
+    out.view_stage = view_stage_json(mg, name, out.result, out.run.ms - variant_ms, out.labels, o);
+    if (fc) {
+      out.feature_curves = Json::array();
+      for (const qmp::internal::Feature_curve_record& c : mg.feature_curve_records())
+        out.feature_curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
+    }
+  }
   return out;
 }
 
@@ -311,6 +389,8 @@ struct Case_runs {
   std::vector<Json> results;                  // per method, of the first repeat
   std::vector<std::vector<int>> labels;
   bool deterministic = true;
+  Json view_stages = Json::array();  // with --html-dir, in the order of the methods
+  Json feature_curves = Json::array();
 };
 
 void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& j, Peak_rss& peak_rss,
@@ -329,15 +409,18 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
     std::size_t ev = 0;
     for (int v = 0; v < mg.topology().number_of_vertices(); ++v) ev += mg.topology().is_extraordinary(v);
     j["extraordinary_vertices"] = ev;
+    j["straight_chain_coverage"] = straight_chain_share(mg, o.rho, 8);
   }
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
     try {
-      Method_outcome m =
-          run_method(mg, o.methods[mi], o, rep, progress, [&](const Graph& g) { measure_walk(g, cr.walk, peak_rss); });
+      Method_outcome m = run_method(mg, o.methods[mi], o, rep, r == 0 && !o.html_dir.empty(), progress,
+                                    [&](const Graph& g) { measure_walk(g, cr.walk, peak_rss); });
       cr.runs[mi].push_back(m.run);
       if (r == 0) {
         cr.results[mi] = std::move(m.result);
         cr.labels[mi] = std::move(m.labels);
+        if (!m.view_stage.is_null()) cr.view_stages.push_back(std::move(m.view_stage));
+        if (!m.feature_curves.is_null()) cr.feature_curves = std::move(m.feature_curves);
       } else if (cr.results[mi].contains("patches") && (cr.results[mi]["patches"] != m.result["patches"] ||
                                                         cr.results[mi]["t_junctions"] != m.result["t_junctions"])) {
         cr.deterministic = false;
@@ -383,26 +466,61 @@ void walk_ratios(const Case_runs& cr, const Json& methods, Json& j) {
 }
 
 #ifdef QMP_WITH_BSPLINE
+Json continuity_json(const qmp::bspline::Continuity_report& c) {
+  return {{"max_gap_relative", c.max_gap_relative},
+          {"max_normal_jump_smooth", c.max_normal_jump_smooth},
+          {"max_normal_jump_smooth_interior", c.max_normal_jump_smooth_interior},
+          {"max_normal_jump_smooth_at_vertices", c.max_normal_jump_smooth_at_vertices},
+          {"mean_normal_jump_smooth", c.mean_normal_jump_smooth},
+          {"max_normal_jump_feature", c.max_normal_jump_feature},
+          {"mean_normal_jump_feature", c.mean_normal_jump_feature},
+          {"smooth_chains", c.smooth_chains},
+          {"feature_chains", c.feature_chains}};
+}
+
+// The paper's fitting (one uniform surface per patch, each alone: `fit_patches`) and the watertight
+// one (`fit_watertight`: shared boundary curves, tangent continuity across smooth boundaries), each
+// with its deviation from the mesh and the gaps and normal jumps across the patch boundaries
+// (`measure_continuity`, on the same boundary chains for both).
 Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o) {
+  Json out;
+  const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
+      [&lab](Mesh::Face_index f) { return lab[static_cast<std::size_t>(f)]; });
+  const auto samples = qmp::bspline::parameters::samples_per_quad(o.fit_samples);
   try {
-    const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
-        [&lab](Mesh::Face_index f) { return lab[static_cast<std::size_t>(f)]; });
     const double t0 = now_ms();
     const std::vector<qmp::bspline::Patch_surface> surfaces = qmp::bspline::fit_patches(mesh, face_patch);
-    const qmp::bspline::Deviation_report d =
-        qmp::bspline::measure_deviation(mesh, surfaces, qmp::bspline::parameters::samples_per_quad(o.fit_samples));
+    const qmp::bspline::Deviation_report d = qmp::bspline::measure_deviation(mesh, surfaces, samples);
+    const double ms = now_ms() - t0;
     std::size_t thin = 0;
     for (const qmp::bspline::Patch_deviation& p : d.patches) thin += std::min(p.rows, p.cols) <= 2;
-    return {{"max", d.max},
-            {"rms", d.rms},
-            {"max_relative", d.max_relative},
-            {"rms_relative", d.rms_relative},
-            {"thin_patches", thin},
-            {"samples_per_quad", d.samples_per_quad},
-            {"ms", now_ms() - t0}};
+    out = {{"max", d.max},
+           {"rms", d.rms},
+           {"max_relative", d.max_relative},
+           {"rms_relative", d.rms_relative},
+           {"thin_patches", thin},
+           {"samples_per_quad", d.samples_per_quad},
+           {"ms", ms}};
+    const qmp::bspline::Watertight_model topology = qmp::bspline::model_topology(mesh, face_patch);
+    out["continuity"] = continuity_json(qmp::bspline::measure_continuity(
+        topology,
+        [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return surfaces[p].surface; },
+        d.bbox_diagonal));
   } catch (const std::exception& e) {
-    return {{"error", e.what()}};
+    out["error"] = e.what();
   }
+  try {
+    const double t0 = now_ms();
+    const qmp::bspline::Watertight_model model = qmp::bspline::fit_watertight(mesh, face_patch);
+    const qmp::bspline::Deviation_report d = qmp::bspline::measure_deviation(mesh, model.patches, samples);
+    const double ms = now_ms() - t0;
+    Json w = {{"max_relative", d.max_relative}, {"rms_relative", d.rms_relative}, {"ms", ms}};
+    w["continuity"] = continuity_json(qmp::bspline::measure_continuity(model, d.bbox_diagonal));
+    out["watertight"] = std::move(w);
+  } catch (const std::exception& e) {
+    out["watertight"] = {{"error", e.what()}};
+  }
+  return out;
 }
 #endif
 
@@ -417,6 +535,34 @@ void fit_methods(const Mesh& mesh, const Case_runs& cr, const Options& o, Json& 
   }
 #else
   (void)mesh, (void)cr, (void)o, (void)methods, (void)progress;
+#endif
+}
+
+// --html-dir: the viewer's page of the case, every method run a stage of it; the page's file name
+// (in the folder) goes to "html", or why it could not be written to "html_error".
+void write_view_page(const Case& c, const Mesh& mesh, const Case_runs& cr, const Options& o, Json& j,
+                     const Progress& progress) {
+  if (o.html_dir.empty() || cr.view_stages.empty()) return;
+#ifdef QMP_WITH_HTML_VIEW
+  progress("viewer page");
+  Json report;
+  report["mesh"] = {{"file", c.name}};
+  std::string methods;
+  for (const Json& s : cr.view_stages) methods += (methods.empty() ? "" : ", ") + s["name"].get<std::string>();
+  report["method"] = methods;
+  report["stages"] = cr.view_stages;
+  report["feature_curves"] = cr.feature_curves;
+  const std::string page = file_name_of(c) + ".html";
+  try {
+    std::error_code ec;
+    fs::create_directories(o.html_dir, ec);
+    qmp_cli::write_partition_html((fs::path(o.html_dir) / page).string(), mesh, report);
+    j["html"] = page;
+  } catch (const std::exception& e) {
+    j["html_error"] = e.what();
+  }
+#else
+  (void)c, (void)mesh, (void)j, (void)progress;
 #endif
 }
 
@@ -478,6 +624,7 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
     methods[o.methods[mi]] = method_medians(cr.results[mi], cr.runs[mi]);
   walk_ratios(cr, methods, j);
   if (!cr.deterministic) j["nondeterministic"] = true;
+  write_view_page(c, mesh, cr, o, j, progress);
   fit_methods(mesh, cr, o, methods, progress);
   j["methods"] = methods;
   j["paper"] = paper_values(j);

@@ -1,6 +1,9 @@
 #include "tables.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <set>
@@ -125,15 +128,16 @@ void md_partitions(std::ostream& out, const std::vector<Json>& meshes, const Opt
          "cut = cut paths, G_W = sum of F(W) (alpha "
       << o.cost.alpha << ", epsilon " << o.cost.epsilon
       << "), cov = feature coverage (share of the dihedral weight of edges with theta > " << o.rho
-      << " that lies on paths), valid = every patch passes `check_partition`, ms = median time of the method's stages"
-         " over "
+      << " that lies on paths), chains = the share of that weight on maximal straight chains of at least 8 feature"
+         " edges (through regular vertices only: what straight paths can reasonably cover), valid = every patch"
+         " passes `check_partition`, ms = median time of the method's stages over "
       << o.repeat << " run(s) (check excluded).\n\n";
-  out << "| mesh | V | F | EV | method | P | T | + | cut | G_W | cov | valid | ms "
-         "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  out << "| mesh | V | F | EV | chains | method | P | T | + | cut | G_W | cov | valid | ms "
+         "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Json& m : meshes) {
     if (m.contains("error") && !m.contains("methods")) {
       out << "| " << escape_md(m["mesh"]) << " | " << fmt(at(m, {"vertices"})) << " | " << fmt(at(m, {"faces"}))
-          << " | " << dash << " | " << dash << " | error: " << escape_md(m["error"]) << " |||||||\n";
+          << " | " << dash << " | " << dash << " | " << dash << " | error: " << escape_md(m["error"]) << " |||||||\n";
       continue;
     }
     bool first = true;
@@ -141,7 +145,7 @@ void md_partitions(std::ostream& out, const std::vector<Json>& meshes, const Opt
       const Json& r = at(m, {"methods", name.c_str()});
       out << "| " << (first ? escape_md(m["mesh"]) : "") << " | " << (first ? fmt(m["vertices"]) : "") << " | "
           << (first ? fmt(m["faces"]) : "") << " | " << (first ? fmt(at(m, {"extraordinary_vertices"})) : "") << " | "
-          << name << " | ";
+          << (first ? fmt(at(m, {"straight_chain_coverage"}), 3, true) : "") << " | " << name << " | ";
       if (r.contains("error")) {
         out << "error: " << escape_md(r["error"]) << " |||||||\n";
       } else {
@@ -216,32 +220,68 @@ void md_stages(std::ostream& out, const std::vector<Json>& meshes, const Options
 }
 
 void md_fit(std::ostream& out, const std::vector<Json>& meshes, const Options& o) {
-  bool any_fit = false;
+  bool any_fit = false, any_watertight = false;
   for (const Json& m : meshes)
-    for (const std::string& name : o.methods) any_fit |= !at(m, {"methods", name.c_str(), "deviation"}).is_null();
-  if (any_fit) {
-    out << "\n### Fitting deviation\n\n"
-           "One uniform bicubic B-spline surface per patch (`qmp::bspline::fit_patches`), sampled "
-        << o.fit_samples << " x " << o.fit_samples
-        << " times per quad, distance to the mesh (`qmp::bspline::measure_deviation`); relative = over the "
-           "bounding-box diagonal; thin = patches 1 or 2 quads wide; t = fit + deviation, ms.\n\n"
-           "| mesh | method | P | thin | max/diag | rms/diag | t |\n|---|---|---|---|---|---|---|\n";
+    for (const std::string& name : o.methods) {
+      any_fit |= !at(m, {"methods", name.c_str(), "deviation"}).is_null();
+      any_watertight |= !at(m, {"methods", name.c_str(), "deviation", "watertight"}).is_null();
+    }
+  if (!any_fit) return;
+  // one table per fitting: the rows of the methods whose deviation `d` (the uniform fitting's
+  // object, or its "watertight" member) was measured
+  auto rows = [&](bool watertight, const std::function<void(const Json& r, const Json& d)>& row) {
     for (const Json& m : meshes) {
       bool first = true;
       for (const std::string& name : o.methods) {
         const Json& r = at(m, {"methods", name.c_str()});
-        const Json& d = at(r, {"deviation"});
+        const Json& d = watertight ? at(r, {"deviation", "watertight"}) : at(r, {"deviation"});
         if (d.is_null()) continue;
         out << "| " << (first ? escape_md(m["mesh"]) : "") << " | " << name << " | " << fmt(r["patches"]) << " | ";
-        if (d.contains("error"))
-          out << "error: " << escape_md(d["error"]) << " ||||\n";
+        if (d.contains("error") && !d.contains("max_relative"))
+          out << "error: " << escape_md(d["error"]) << " |\n";
         else
-          out << fmt(d["thin_patches"]) << " | " << fmt(d["max_relative"], 3) << " | " << fmt(d["rms_relative"], 3)
-              << " | " << ms(d["ms"]) << " |\n";
+          row(r, d);
         first = false;
       }
     }
-  }
+  };
+  auto degrees = [](const Json& v) { return fmt(v, 1, true); };
+  out << "\n### Fitting deviation\n\n"
+         "The paper's fitting: one uniform bicubic B-spline surface per patch, each fitted alone "
+         "(`qmp::bspline::fit_patches`), sampled "
+      << o.fit_samples << " x " << o.fit_samples
+      << " times per quad, distance to the mesh (`qmp::bspline::measure_deviation`); relative = over the "
+         "bounding-box diagonal; thin = patches 1 or 2 quads wide; gap = the largest distance between the two "
+         "surfaces along a patch boundary, over the diagonal, and jump = the mean angle between their normals "
+         "across the boundaries that are smooth in the mesh, degrees (`qmp::bspline::measure_continuity`, 8 "
+         "samples per boundary edge); t = fit + deviation, ms.\n\n"
+         "| mesh | method | P | thin | max/diag | rms/diag | gap/diag | jump | t |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
+  rows(false, [&](const Json&, const Json& d) {
+    out << fmt(d["thin_patches"]) << " | " << fmt(d["max_relative"], 3) << " | " << fmt(d["rms_relative"], 3) << " | "
+        << fmt(at(d, {"continuity", "max_gap_relative"}), 3) << " | "
+        << degrees(at(d, {"continuity", "mean_normal_jump_smooth"})) << " | " << ms(d["ms"]) << " |\n";
+  });
+  if (!any_watertight) return;
+  out << "\n### Watertight fitting\n\n"
+         "`qmp::bspline::fit_watertight`: neighbouring surfaces share their boundary curves (C0 by construction) "
+         "and are tangent-continuous across boundaries that are smooth in the mesh, sharp across feature curves. "
+         "Deviation as above; gap/diag = the largest distance between the two surfaces along a boundary, over the "
+         "diagonal (rounding only); normal jumps across smooth boundaries, degrees: max over all samples, "
+         "interior = away from the ends of chains that end on a feature curve or the border, at vertices = at the "
+         "mesh vertices whose tangent plane the fitting prescribes, mean; feature = mean jump across feature curves "
+         "(large: they stay sharp); t = fit + deviation, ms.\n\n"
+         "| mesh | method | P | max/diag | rms/diag | gap/diag | jump max | interior | at vertices | mean | feature "
+         "| t |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  rows(true, [&](const Json&, const Json& d) {
+    const Json& c = at(d, {"continuity"});
+    out << fmt(d["max_relative"], 3) << " | " << fmt(d["rms_relative"], 3) << " | "
+        << fmt(at(c, {"max_gap_relative"}), 2) << " | " << degrees(at(c, {"max_normal_jump_smooth"})) << " | "
+        << degrees(at(c, {"max_normal_jump_smooth_interior"})) << " | "
+        << degrees(at(c, {"max_normal_jump_smooth_at_vertices"})) << " | "
+        << degrees(at(c, {"mean_normal_jump_smooth"})) << " | " << degrees(at(c, {"mean_normal_jump_feature"})) << " | "
+        << ms(d["ms"]) << " |\n";
+  });
 }
 
 std::string csv_field(const Json& v) {
@@ -280,6 +320,7 @@ void write_csv(std::ostream& out, const std::vector<Json>& meshes, const Options
                         "vertices",
                         "faces",
                         "extraordinary_vertices",
+                        "straight_chain_coverage",
                         "traced_edges",
                         "read_ms",
                         "refine_ms",
@@ -308,6 +349,14 @@ void write_csv(std::ostream& out, const std::vector<Json>& meshes, const Options
     field(name + "_check_ms", {n, "stages_ms", "check"});
     field(name + "_dev_max_rel", {n, "deviation", "max_relative"});
     field(name + "_dev_rms_rel", {n, "deviation", "rms_relative"});
+    field(name + "_gap_rel", {n, "deviation", "continuity", "max_gap_relative"});
+    field(name + "_jump_smooth_mean", {n, "deviation", "continuity", "mean_normal_jump_smooth"});
+    field(name + "_wt_dev_max_rel", {n, "deviation", "watertight", "max_relative"});
+    field(name + "_wt_dev_rms_rel", {n, "deviation", "watertight", "rms_relative"});
+    field(name + "_wt_gap_rel", {n, "deviation", "watertight", "continuity", "max_gap_relative"});
+    for (const char* k : {"max_normal_jump_smooth", "max_normal_jump_smooth_interior",
+                          "max_normal_jump_smooth_at_vertices", "mean_normal_jump_smooth", "mean_normal_jump_feature"})
+      field(name + "_wt_" + k, {n, "deviation", "watertight", "continuity", k});
   }
   for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i].first;
   out << "\n";
@@ -393,6 +442,95 @@ void write_output(std::ostream& out, const Json& doc, Options o) {
     out << doc.dump(1) << "\n";
   else
     write_md(out, meshes, o);
+}
+
+namespace {
+
+std::string escape_html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void write_html_index(const std::string& dir, const Json& doc) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string file = (fs::path(dir) / "index.html").string();
+  const std::string temporary = file + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    const std::vector<std::string> methods = doc.value("methods_run", method_names());
+    out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>qmp_bench: " << doc["meshes"].size()
+        << " meshes</title>\n<style>body{font-family:sans-serif;margin:1.5em}table{border-collapse:collapse}"
+           "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}td:first-child,th:first-child{text-align:"
+           "left}tr:nth-child(even){background:#f4f4f4}.error{color:#b00;text-align:left}</style></head><body>\n"
+           "<h1>qmp_bench</h1>\n<p><code>"
+        << escape_html(doc.value("command", std::string()))
+        << "</code></p>\n<p>Each page opens offline; its stage switch shows the methods. P = patches, T = "
+           "T-junctions, G_W = sum of the path costs F(W), cov = feature coverage, ms = time of the method.</p>\n"
+           "<table>\n<tr><th rowspan=\"2\">mesh</th><th rowspan=\"2\">quads</th><th rowspan=\"2\">EV</th>";
+    for (const std::string& m : methods) out << "<th colspan=\"5\">" << escape_html(m) << "</th>";
+    out << "</tr>\n<tr>";
+    for (std::size_t i = 0; i < methods.size(); ++i) out << "<th>P</th><th>T</th><th>G_W</th><th>cov</th><th>ms</th>";
+    out << "</tr>\n";
+    for (const Json& m : doc["meshes"]) {
+      const std::string name = escape_html(m.value("mesh", std::string("?")));
+      out << "<tr><td>";
+      if (m.contains("html"))
+        out << "<a href=\"" << escape_html(m["html"].get<std::string>()) << "\">" << name << "</a>";
+      else
+        out << name;
+      out << "</td><td>" << fmt(at(m, {"faces"})) << "</td><td>" << fmt(at(m, {"extraordinary_vertices"})) << "</td>";
+      if (m.contains("error") && !m.contains("methods")) {
+        out << "<td class=\"error\" colspan=\"" << 5 * methods.size() << "\">"
+            << escape_html(m["error"].get<std::string>()) << "</td></tr>\n";
+        continue;
+      }
+      for (const std::string& method : methods) {
+        const Json& r = at(m, {"methods", method.c_str()});
+        if (r.contains("error")) {
+          out << "<td class=\"error\" colspan=\"5\">" << escape_html(r["error"].get<std::string>()) << "</td>";
+          continue;
+        }
+        out << "<td>" << fmt(at(r, {"patches"})) << "</td><td>" << fmt(at(r, {"t_junctions"})) << "</td><td>"
+            << fmt(at(r, {"cost"}), 1, true) << "</td><td>" << fmt(at(r, {"feature_coverage"}), 3, true) << "</td><td>"
+            << ms(at(r, {"ms"})) << "</td>";
+      }
+      if (m.contains("html_error"))
+        out << "<td class=\"error\">no page: " << escape_html(m["html_error"].get<std::string>()) << "</td>";
+      out << "</tr>\n";
+    }
+    out << "</table>\n</body></html>\n";
+    if (!out.flush()) {
+      std::remove(temporary.c_str());
+      throw std::runtime_error("cannot write " + file);
+    }
+  }
+  fs::rename(temporary, file, ec);
+  if (ec) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot write " + file + ": " + ec.message());
+  }
 }
 
 }  // namespace qmp_bench

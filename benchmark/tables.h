@@ -45,6 +45,11 @@ Json merge_documents(const std::vector<Json>& documents, const std::vector<std::
 /// tables are the document's.
 void write_output(std::ostream& out, const Json& doc, Options o);
 
+/// Writes `dir`/index.html: one row per mesh of `doc` with its numbers per method (patches,
+/// T-junctions, G_W, feature coverage, time) and a link to its viewer page (the mesh's "html",
+/// written by the run with --html-dir). \throws std::runtime_error if the file cannot be written.
+void write_html_index(const std::string& dir, const Json& doc);
+
 }  // namespace qmp_bench
 
 #endif  // QMP_BENCH_TABLES_H

@@ -1,6 +1,7 @@
 // The benchmark: the tool, the benchmark and the library give the same partition; shards of a
-// suite merge into the table of one run.
+// suite merge into the table of one run; the viewer's pages of a suite and the fitting's gaps.
 #include "test_support.h"
+#include "viewer_support.h"
 
 #include <qmp/Motorcycle_graph.h>
 #include <qmp/generators.h>
@@ -115,4 +116,51 @@ TEST(Bench, FromJsonOfSomethingElseFailsClearly) {
   const Command_run r = run_bench("--from-json " + (d / "other.json").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("not a qmp_bench --format json output"), std::string::npos) << r.err;
+}
+
+// --html-dir: a viewer page per mesh with every method as a stage, an index that links them (also
+// rewritten from the JSON outputs, as after shards); and the fitting's gaps and normal jumps.
+TEST(Bench, WritesAViewerPagePerMeshAndAnIndex) {
+  namespace fs = std::filesystem;
+  const fs::path d = bench_dir() / "pages";
+  fs::remove_all(d);
+  const Command_run r = run_bench("builtin:bracket builtin:cylinder --methods mcg,fc --format json --html-dir " +
+                                  d.string() + " -o " + (bench_dir() / "pages.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(bench_dir() / "pages.json"));
+  ASSERT_EQ(doc["meshes"].size(), 2u);
+  std::string index = slurp(d / "index.html");
+  for (const nlohmann::json& m : doc["meshes"]) {
+    ASSERT_TRUE(m.contains("html")) << m.dump().substr(0, 400);
+    const std::string page = m["html"].get<std::string>();
+    EXPECT_NE(index.find("href=\"" + page + "\""), std::string::npos) << page;
+    const std::string html = slurp(d / page);
+    EXPECT_NE(html.find("OrbitControls"), std::string::npos) << page;
+    EXPECT_EQ(html.find("<script src"), std::string::npos) << page;
+  }
+  fs::remove(d / "index.html");
+  ASSERT_EQ(run_bench("--from-json " + (bench_dir() / "pages.json").string() + " --html-dir " + d.string()).status, 0);
+  EXPECT_EQ(slurp(d / "index.html"), index);
+
+  // the fitting: the watertight surfaces meet (gaps of rounding only), the uniform ones each fitted alone need not
+  const nlohmann::json& fc = doc["meshes"][0]["methods"]["fc"];
+  ASSERT_TRUE(fc["deviation"].contains("watertight")) << fc["deviation"].dump();
+  const nlohmann::json& w = fc["deviation"]["watertight"];
+  ASSERT_FALSE(w.contains("error")) << w.dump();
+  EXPECT_LT(w["continuity"]["max_gap_relative"].get<double>(), 1e-9);
+  EXPECT_GE(fc["deviation"]["continuity"]["max_gap_relative"].get<double>(),
+            w["continuity"]["max_gap_relative"].get<double>());
+  EXPECT_LT(w["continuity"]["max_normal_jump_smooth_interior"].get<double>(), 1.0);
+  EXPECT_GT(w["continuity"]["feature_chains"].get<int>(), 0);
+
+  // the page of the bracket shows each method's own partition
+  const fs::path page = d / doc["meshes"][0]["html"].get<std::string>();
+  const qmp_test::viewer::Page_run mcg = qmp_test::viewer::open_page(page, "selftest&stage=mcg");
+  SKIP_WITHOUT_CHROMIUM(mcg);
+  const nlohmann::json& methods = doc["meshes"][0]["methods"];
+  qmp_test::viewer::expect_rendered(mcg, "mcg", methods["mcg"]["patches"].get<std::size_t>(),
+                                    methods["mcg"]["t_junctions"].get<long>());
+  const qmp_test::viewer::Page_run fc_page = qmp_test::viewer::open_page(page, "selftest&stage=fc");
+  qmp_test::viewer::expect_rendered(fc_page, "fc", methods["fc"]["patches"].get<std::size_t>(),
+                                    methods["fc"]["t_junctions"].get<long>());
 }

@@ -29,7 +29,7 @@ add_custom_command(
   COMMENT "Embedding the HTML viewer's page and three.js"
   VERBATIM)
 # A library, so that other executables (the benchmark) can write the same pages.
-add_library(qmp_html_view STATIC html_view.cpp ${QMP_VIEWER_ASSETS})
+add_library(qmp_html_view STATIC html_view.cpp staged_file.cpp ${QMP_VIEWER_ASSETS})
 target_include_directories(qmp_html_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qmp_html_view PUBLIC qmp::qmp nlohmann_json::nlohmann_json)
 

@@ -2,6 +2,8 @@
 #ifndef QMP_CLI_COMMON_H
 #define QMP_CLI_COMMON_H
 
+#include "staged_file.h"
+
 #include <qmp/Partition_recorder.h>
 #include <qmp/partition_quad_mesh.h>
 
@@ -36,11 +38,6 @@ struct Usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// An output that cannot be written (exit status 4).
-struct Output_error : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 /// `--opt=value` as `--opt value`, for every argument that starts with `--`.
 std::vector<std::string> split_option_values(const std::vector<std::string>& args);
 
@@ -54,24 +51,6 @@ void check_outputs(const std::string& input, const std::vector<std::string>& out
 inline double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
-
-/// Writes through a temporary file next to the target (same folder, so that the rename is atomic);
-/// `commit()` renames it into place, and an uncommitted file is removed, so that a failing run
-/// leaves nothing partial. \throws Output_error from commit().
-class Staged_file {
- public:
-  explicit Staged_file(std::string target);
-  Staged_file(Staged_file&& other) noexcept;
-  Staged_file(const Staged_file&) = delete;
-  Staged_file& operator=(const Staged_file&) = delete;
-  ~Staged_file();
-  const std::string& temporary() const { return temporary_; }
-  void commit();
-
- private:
-  std::string target_, temporary_;
-  bool done_ = false;
-};
 
 /// A colour per patch id, neighbouring ids far apart.
 CGAL::IO::Color patch_colour(std::size_t patch);

@@ -20,24 +20,6 @@
 
 namespace qmp_cli {
 
-Staged_file::Staged_file(std::string target)
-    : target_(std::move(target)), temporary_(target_ + ".partial-" + std::to_string(getpid())) {}
-
-Staged_file::Staged_file(Staged_file&& other) noexcept
-    : target_(std::move(other.target_)), temporary_(std::move(other.temporary_)), done_(other.done_) {
-  other.done_ = true;
-}
-
-Staged_file::~Staged_file() {
-  if (!done_) std::remove(temporary_.c_str());
-}
-
-void Staged_file::commit() {
-  if (std::rename(temporary_.c_str(), target_.c_str()) != 0)
-    throw Output_error("cannot write " + target_ + ": " + std::strerror(errno));
-  done_ = true;
-}
-
 std::vector<std::string> split_option_values(const std::vector<std::string>& args) {
   std::vector<std::string> out;
   for (const std::string& a : args) {
