@@ -552,7 +552,10 @@ void write_view_page(const Case& c, const Mesh& mesh, const Case_runs& cr, const
   report["method"] = methods;
   report["stages"] = cr.view_stages;
   report["feature_curves"] = cr.feature_curves;
-  const std::string page = file_name_of(c) + ".html";
+  // the case's index first: unique (two suites may hold meshes of the same name), in the suite's order
+  char number[32];
+  std::snprintf(number, sizeof number, "%04zu-", c.index);
+  const std::string page = number + file_name_of(c) + ".html";
   try {
     std::error_code ec;
     fs::create_directories(o.html_dir, ec);
