@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -74,53 +76,141 @@ Mesh_format mesh_format(const std::string& file) {
   throw Usage_error("output " + file + ": unknown mesh format '" + ext + "' (qmp writes .off, .obj and .ply)");
 }
 
+namespace {
+
+// The mesh files are written through a buffer of about a megabyte, numbers with std::to_chars:
+// the shortest decimal form that reads back to the same double (exact, and 5-10x faster than a
+// stream with precision 17, which was most of `qmp partition`'s time at a million quads).
+class Buffered_output {
+ public:
+  explicit Buffered_output(std::ostream& out) : out_(out) { buffer_.reserve(capacity + 256); }
+  ~Buffered_output() { flush(); }
+  void text(const char* s, std::size_t n) {
+    buffer_.append(s, n);
+    if (buffer_.size() >= capacity) flush();
+  }
+  void text(const std::string& s) { text(s.data(), s.size()); }
+  void character(char c) {
+    buffer_.push_back(c);
+    if (buffer_.size() >= capacity) flush();
+  }
+  template <typename Number>
+  void number(Number x) {
+    char digits[40];
+    const std::to_chars_result r = std::to_chars(digits, digits + sizeof digits, x);
+    text(digits, static_cast<std::size_t>(r.ptr - digits));
+  }
+  // The bytes of `x` as they are in memory (binary PLY in the machine's byte order).
+  template <typename T>
+  void binary(const T& x) {
+    text(reinterpret_cast<const char*>(&x), sizeof x);
+  }
+  void flush() {
+    out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+  }
+
+ private:
+  static constexpr std::size_t capacity = std::size_t(1) << 20;
+  std::ostream& out_;
+  std::string buffer_;
+};
+
+bool little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+void write_point(Buffered_output& out, const Mesh::Point& p) {
+  out.number(p.x());
+  out.character(' ');
+  out.number(p.y());
+  out.character(' ');
+  out.number(p.z());
+  out.character('\n');
+}
+
+}  // namespace
+
 void write_patch_mesh(const std::string& path, const std::string& target, Mesh_format format, const Mesh& mesh,
                       const std::vector<int>& face_patch) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
-  out.precision(17);
-  if (format == Mesh_format::ply) {
-    Mesh copy = mesh;
-    auto patch_map = copy.add_property_map<Mesh::Face_index, int>("f:patch", -1).first;
-    auto colour_map = copy.add_property_map<Mesh::Face_index, CGAL::IO::Color>("f:color").first;
-    for (Mesh::Face_index f : faces(copy)) {
-      patch_map[f] = face_patch[f];
-      colour_map[f] = patch_colour(static_cast<std::size_t>(face_patch[f]));
-    }
-    if (!CGAL::IO::write_PLY(out, copy, CGAL::parameters::use_binary_mode(false).stream_precision(17)))
-      throw Output_error("cannot write " + target);
-  } else if (format == Mesh_format::off) {
-    // OFF has no named face properties: the patch is the face's colour (0..255 per channel)
-    out << "OFF\n" << num_vertices(mesh) << " " << num_faces(mesh) << " 0\n";
-    for (Mesh::Vertex_index v : vertices(mesh)) {
-      const auto& p = mesh.point(v);
-      out << p.x() << " " << p.y() << " " << p.z() << "\n";
-    }
-    for (Mesh::Face_index f : faces(mesh)) {
-      out << degree(f, mesh);
-      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
-        out << " " << static_cast<std::size_t>(v);
-      const CGAL::IO::Color c = patch_colour(static_cast<std::size_t>(face_patch[f]));
-      out << " " << int(c.r()) << " " << int(c.g()) << " " << int(c.b()) << "\n";
-    }
-  } else {
-    // OBJ: one group per patch, reopened whenever the file's face order comes back to it
-    out << "# qmp partition: the faces of patch N are in group patch_N\n";
-    for (Mesh::Vertex_index v : vertices(mesh)) {
-      const auto& p = mesh.point(v);
-      out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
-    }
-    int group = -1;
-    for (Mesh::Face_index f : faces(mesh)) {
-      if (face_patch[f] != group) out << "g patch_" << (group = face_patch[f]) << "\n";
-      out << "f";
-      for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
-        out << " " << static_cast<std::size_t>(v) + 1;
-      out << "\n";
+  std::ofstream stream(path, std::ios::binary);
+  if (!stream) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
+  // the palette once: patch ids are 0 .. patches - 1
+  const int patches = face_patch.empty() ? 0 : *std::max_element(face_patch.begin(), face_patch.end()) + 1;
+  std::vector<CGAL::IO::Color> colour(static_cast<std::size_t>(std::max(patches, 0)));
+  for (int p = 0; p < patches; ++p) colour[static_cast<std::size_t>(p)] = patch_colour(static_cast<std::size_t>(p));
+  {
+    Buffered_output out(stream);
+    if (format == Mesh_format::ply) {
+      // Binary PLY (smaller, exact, what MeshLab, Blender and CGAL read), with the face properties
+      // `patch` and the colour that CGAL::IO::read_PLY reads into "f:patch" and "f:color".
+      out.text("ply\nformat " + std::string(little_endian() ? "binary_little_endian" : "binary_big_endian") +
+               " 1.0\ncomment qmp partition: the face property patch is the patch id\nelement vertex " +
+               std::to_string(num_vertices(mesh)) +
+               "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+               std::to_string(num_faces(mesh)) +
+               "\nproperty list uchar int vertex_indices\nproperty int patch\nproperty uchar red\n"
+               "property uchar green\nproperty uchar blue\nproperty uchar alpha\nend_header\n");
+      for (Mesh::Vertex_index v : vertices(mesh)) {
+        const auto& p = mesh.point(v);
+        out.binary(static_cast<double>(p.x()));
+        out.binary(static_cast<double>(p.y()));
+        out.binary(static_cast<double>(p.z()));
+      }
+      for (Mesh::Face_index f : faces(mesh)) {
+        out.binary(static_cast<unsigned char>(degree(f, mesh)));
+        for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
+          out.binary(static_cast<std::int32_t>(static_cast<std::size_t>(v)));
+        const int patch = face_patch[f];
+        const CGAL::IO::Color& c = colour[static_cast<std::size_t>(patch)];
+        out.binary(static_cast<std::int32_t>(patch));
+        for (unsigned char channel : {c.r(), c.g(), c.b(), static_cast<unsigned char>(255)}) out.binary(channel);
+      }
+    } else if (format == Mesh_format::off) {
+      // OFF has no named face properties: the patch is the face's colour (0..255 per channel)
+      out.text("OFF\n" + std::to_string(num_vertices(mesh)) + " " + std::to_string(num_faces(mesh)) + " 0\n");
+      for (Mesh::Vertex_index v : vertices(mesh)) write_point(out, mesh.point(v));
+      for (Mesh::Face_index f : faces(mesh)) {
+        out.number(static_cast<unsigned>(degree(f, mesh)));
+        for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) {
+          out.character(' ');
+          out.number(static_cast<std::size_t>(v));
+        }
+        const CGAL::IO::Color& c = colour[static_cast<std::size_t>(face_patch[f])];
+        for (unsigned char channel : {c.r(), c.g(), c.b()}) {
+          out.character(' ');
+          out.number(static_cast<unsigned>(channel));
+        }
+        out.character('\n');
+      }
+    } else {
+      // OBJ: one group per patch, reopened whenever the file's face order comes back to it
+      out.text("# qmp partition: the faces of patch N are in group patch_N\n");
+      for (Mesh::Vertex_index v : vertices(mesh)) {
+        out.text("v ", 2);
+        write_point(out, mesh.point(v));
+      }
+      int group = -1;
+      for (Mesh::Face_index f : faces(mesh)) {
+        if (face_patch[f] != group) {
+          out.text("g patch_", 8);
+          out.number(group = face_patch[f]);
+          out.character('\n');
+        }
+        out.character('f');
+        for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) {
+          out.character(' ');
+          out.number(static_cast<std::size_t>(v) + 1);
+        }
+        out.character('\n');
+      }
     }
   }
-  out.flush();
-  if (!out) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
+  stream.flush();
+  if (!stream) throw Output_error("cannot write " + target + ": " + std::strerror(errno));
 }
 
 CGAL::IO::Color patch_colour(std::size_t patch) {

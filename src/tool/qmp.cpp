@@ -62,8 +62,9 @@ qmp partition
 
 const char* const usage_tail =
     R"(    -o, --output FILE    the mesh with the patch of every face, in the format of FILE's extension:
-                         .ply (face properties `patch` (int) and a colour), .off (a colour per
-                         face), .obj (one group `patch_N` per patch); any other is refused
+                         .ply (binary; face properties `patch` (int) and a colour), .off (a
+                         colour per face), .obj (one group `patch_N` per patch); any other is
+                         refused
     --report FILE        a JSON report: counts, every path, timings, the patch of every face
                          (schema in doc/report.md); `--report -` writes it to standard output,
                          instead of the summary
