@@ -351,8 +351,7 @@ int label_regions(const Quad_topology& m, const SeparatesEdge& separates_edge, s
 /// regions that the current paths of `state` delimit, and whether they are m x n grid disks.
 class Region_checker {
  public:
-  Region_checker(const Quad_topology& mesh, const Tracing_state& state)
-      : m_(mesh), state_(state), face_stamp_(mesh.number_of_faces(), 0) {}
+  Region_checker(const Quad_topology& mesh, const Tracing_state& state) : m_(mesh), state_(state) {}
 
   bool separates_edge(int e) const { return m_.is_border_edge(e) || state_.edge_path[e] != -1; }
 
@@ -377,6 +376,21 @@ class Region_checker {
     return faces;
   }
 
+  /// The regions of the faces `seeds`, each once, in the order of their first seed (faces in the
+  /// order of `flood_region()`); `in_last_regions(f)` then tells whether face `f` is in one of them.
+  std::vector<std::vector<int>> regions_of(const std::vector<int>& seeds) {
+    const unsigned mark = next_stamp();
+    std::vector<std::vector<int>> regions;
+    for (int f : seeds) {
+      if (face_stamp_[f] == mark) continue;
+      regions.emplace_back();
+      flood_region(
+          m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, mark, regions.back(), stack_);
+    }
+    return regions;
+  }
+  bool in_last_regions(int f) const { return !face_stamp_.empty() && face_stamp_[f] == stamp_; }
+
   /// Splits `faces` into the regions the current paths delimit.
   std::vector<std::vector<int>> split(const std::vector<int>& faces) {
     const unsigned member = next_stamp();
@@ -395,7 +409,7 @@ class Region_checker {
 
   /// Whether the regions containing the faces `seeds` are all m x n grid disks.
   bool regions_are_grids(const std::vector<int>& seeds) {
-    if (checked_.size() != face_stamp_.size()) checked_.assign(face_stamp_.size(), 0);
+    if (checked_.size() != static_cast<std::size_t>(m_.number_of_faces())) checked_.assign(m_.number_of_faces(), 0);
     ++round_;
     for (int f : seeds) {
       if (checked_[f] == round_) continue;
@@ -409,7 +423,12 @@ class Region_checker {
   Analysis_scratch& scratch() { return scratch_; }
 
  private:
+  // The face marks are allocated on first use: a check that floods nothing costs nothing per face.
   unsigned next_stamp() {
+    if (face_stamp_.size() != static_cast<std::size_t>(m_.number_of_faces())) {
+      face_stamp_.assign(m_.number_of_faces(), 0u);
+      stamp_ = 0;
+    }
     if (++stamp_ == 0) {  // wrapped around: clear once every 2^32 floods
       std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
       stamp_ = 1;

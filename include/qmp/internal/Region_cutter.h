@@ -129,6 +129,103 @@ struct Region_cutter {
   }
 };
 
+/// The regions of the current paths that may not be m x n grid disks, found without visiting the
+/// faces of the others: what it costs is the separator halfedges (paths and border), one pass over
+/// the vertices, and the faces of the regions it returns. False if it cannot tell (then every region
+/// must be analysed): some faces are in no region it accounts for (a closed component that no path
+/// or border separates).
+///
+/// Each boundary loop is walked as in `analyse_region()`. A region without irregular interior
+/// vertex satisfies, by the discrete Gauss-Bonnet theorem, 4 chi = sum over its boundary loops of
+/// (convex - concave), and chi <= 1 when it has a boundary. So a loop with 4 convex corners, no
+/// concave fan and no vertex met twice, whose region has no irregular interior vertex, is the only
+/// loop of a disk with four corners: an m x n grid of sides read on the loop (the m x n faces are
+/// counted). Every other loop, and every irregular vertex with no separating edge around it, marks
+/// its region as one to analyse; those regions are flooded (and the loops found in them not counted).
+/// When the counted grids and the flooded regions make up every face, the flooded regions are all
+/// the regions that can have a defect. They are returned as `label_regions()` would number them: by
+/// smallest face, each region's faces in increasing order.
+inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Region_checker& checker,
+                               std::vector<std::vector<int>>& result) {
+  auto separates = [&](int h) { return checker.separates_edge(Quad_topology::edge(h)); };
+  std::vector<int> starts, seeds;  // a halfedge of each loop (with repetitions), faces of suspect regions
+  for (int v = 0; v < m.number_of_vertices(); ++v) {
+    if (m.out[v] == Quad_topology::null) continue;
+    if (m.on_border[v]) {  // the region side of each border edge, from the source of its border halfedge
+      int h = m.out[v];
+      for (int k = 0; k < m.valence[v]; ++k, h = m.next_around_source(h))
+        if (m.face[h] == Quad_topology::null) starts.push_back(h ^ 1);
+    } else if (m.valence[v] != 4) {
+      bool separated = false;
+      int h = m.out[v];
+      for (int k = 0; k < m.valence[v]; ++k, h = m.next_around_source(h)) separated |= state.edge_path[h >> 1] != -1;
+      if (!separated) seeds.push_back(m.face[m.out[v]]);
+    }
+  }
+  for (const Path_record& p : state.paths)
+    for (std::size_t k = 1; k < p.vertices.size(); ++k) {
+      const int h = m.halfedge(p.vertices[k - 1], p.vertices[k]);
+      for (int g : {h, h ^ 1})
+        if (m.face[g] != Quad_topology::null) starts.push_back(g);
+    }
+  // Loops are marked visited in `state.in_flight` (-1 for every halfedge between two traces, so
+  // free here), and the marks taken back at the end.
+  constexpr int visited = -2;
+  std::vector<std::pair<int, int>> marked;       // halfedge, its value before
+  std::vector<std::pair<int, long long>> grids;  // a face of each loop counted as a grid, its faces
+  std::vector<int> loop_vertices, corners;
+  for (int start : starts) {
+    if (state.in_flight[start] == visited) continue;
+    loop_vertices.clear();
+    corners.clear();
+    int concave = 0, n = 0, h = start;
+    do {
+      marked.emplace_back(h, state.in_flight[h]);
+      state.in_flight[h] = visited;
+      loop_vertices.push_back(m.target[h]);
+      int g = m.next[h], fan = 1;
+      while (!separates(g)) {
+        g = m.next[g ^ 1];
+        ++fan;
+      }
+      if (fan == 1) corners.push_back(n);
+      if (fan >= 3) ++concave;
+      ++n;
+      h = g;
+    } while (h != start);
+    bool grid = concave == 0 && corners.size() == 4;
+    long long faces = 0;
+    if (grid) {
+      const int a = corners[1] - corners[0], b = corners[2] - corners[1], c = corners[3] - corners[2],
+                d = n - corners[3] + corners[0];
+      grid = a == c && b == d;
+      faces = static_cast<long long>(a) * b;
+    }
+    if (grid) {
+      std::sort(loop_vertices.begin(), loop_vertices.end());
+      grid = std::adjacent_find(loop_vertices.begin(), loop_vertices.end()) == loop_vertices.end();
+    }
+    if (grid)
+      grids.emplace_back(m.face[start], faces);
+    else
+      seeds.push_back(m.face[start]);
+  }
+  for (auto it = marked.rbegin(); it != marked.rend(); ++it) state.in_flight[it->first] = it->second;
+  long long covered = 0;
+  result.clear();
+  if (!seeds.empty()) {
+    result = checker.regions_of(seeds);
+    for (const std::vector<int>& r : result) covered += static_cast<long long>(r.size());
+  }
+  for (const std::pair<int, long long>& g : grids)
+    if (!checker.in_last_regions(g.first)) covered += g.second;
+  if (covered != m.number_of_faces()) return false;
+  for (std::vector<int>& r : result) std::sort(r.begin(), r.end());
+  std::sort(result.begin(), result.end(),
+            [](const std::vector<int>& a, const std::vector<int>& b) { return a.front() < b.front(); });
+  return true;
+}
+
 /// Cuts every region of the current paths that is not an m x n grid disk. `prefer` orders paths
 /// for head-on meetings (see `Tracing_engine`), `vertex_less` orders vertices canonically.
 /// Returns the number of cut paths added. \throws Partition_failure if a region cannot be cut.
@@ -137,11 +234,14 @@ std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, c
                                  const VertexLess& vertex_less) {
   Region_cutter cutter(m, state);
   const std::size_t paths_before = state.paths.size();
-  std::vector<int> label;
-  const int n = label_regions(
-      m, [&](int e) { return cutter.separates_edge(e); }, label);
-  std::vector<std::vector<int>> regions(n);
-  for (int f = 0; f < m.number_of_faces(); ++f) regions[label[f]].push_back(f);
+  std::vector<std::vector<int>> regions;
+  if (!regions_to_analyse(m, state, cutter.checker, regions)) {
+    std::vector<int> label;
+    const int n = label_regions(
+        m, [&](int e) { return cutter.separates_edge(e); }, label);
+    regions.assign(n, std::vector<int>());
+    for (int f = 0; f < m.number_of_faces(); ++f) regions[label[f]].push_back(f);
+  }
   std::vector<std::vector<int>> work;
   for (std::vector<int>& r : regions)
     if (cutter.shape(r).defect() > 0) work.push_back(std::move(r));

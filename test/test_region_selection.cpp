@@ -1,0 +1,146 @@
+// The cut stage's choice of the regions to analyse (`internal::regions_to_analyse()`, from the
+// boundary loops of the paths): checked against labelling and analysing every region.
+#include "test_support.h"
+
+#include <qmp/IO/read_quad_mesh.h>
+
+#include <qmp/Motorcycle_graph.h>
+#include <qmp/generators.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+using namespace qmp_test;
+namespace internal = qmp::internal;
+
+namespace {
+
+// Every region of the current paths, numbered as `label_regions()` does, faces in increasing order.
+std::vector<std::vector<int>> all_regions(const internal::Quad_topology& m, const internal::Tracing_state& s) {
+  std::vector<int> label;
+  const int n = internal::label_regions(
+      m, [&](int e) { return m.is_border_edge(e) || s.edge_path[e] != -1; }, label);
+  std::vector<std::vector<int>> regions(n);
+  for (int f = 0; f < m.number_of_faces(); ++f) regions[label[f]].push_back(f);
+  return regions;
+}
+
+// Checks the selection on the paths of `mg`: either it declines (false), or it returns actual
+// regions, in label order, among them every region that is not a grid disk. Returns whether it
+// selected (true) and, in `selected`, how many regions.
+template <typename MG>
+::testing::AssertionResult selection_is_sound(const MG& mg, bool& decided, std::size_t& selected) {
+  const internal::Quad_topology& m = mg.topology();
+  internal::Tracing_state s = mg.tracing_state();  // a copy: the selection borrows `in_flight`
+  internal::Region_checker checker(m, s);
+  std::vector<std::vector<int>> chosen;
+  decided = internal::regions_to_analyse(m, s, checker, chosen);
+  selected = chosen.size();
+  if (s.in_flight != mg.tracing_state().in_flight)
+    return ::testing::AssertionFailure() << "the marks in in_flight were not taken back";
+  if (!decided) return ::testing::AssertionSuccess();
+  const std::vector<std::vector<int>> regions = all_regions(m, s);
+  std::vector<std::vector<int>> defective;
+  internal::Region_checker full(m, s);
+  for (const std::vector<int>& r : regions)
+    if (full.shape(r).defect() > 0) defective.push_back(r);
+  std::size_t next = 0;  // chosen regions are regions, in order
+  for (const std::vector<int>& c : chosen) {
+    while (next < regions.size() && regions[next] != c) ++next;
+    if (next == regions.size())
+      return ::testing::AssertionFailure()
+             << "a selected region of face " << c.front() << " is not a region, or out of order";
+    ++next;
+  }
+  for (const std::vector<int>& d : defective)
+    if (std::find(chosen.begin(), chosen.end(), d) == chosen.end())
+      return ::testing::AssertionFailure() << "the region of face " << d.front() << " (" << d.size()
+                                           << " faces) is not a grid disk and was not selected";
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
+TEST(RegionSelection, GridDisksAreNotSelected) {
+  Mesh m;
+  qmp::make_bracket(m, 4);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  bool decided = false;
+  std::size_t selected = 0;
+  EXPECT_TRUE(selection_is_sound(mg, decided, selected));
+  EXPECT_TRUE(decided);
+  EXPECT_EQ(selected, 0u);  // the motorcycle graph of a polycube leaves grid disks only
+}
+
+TEST(RegionSelection, AnnuliAreSelected) {
+  Mesh m;
+  qmp::make_cylinder(m, 16, 6);  // no extraordinary vertex: one annulus, bounded by two border loops
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  bool decided = false;
+  std::size_t selected = 0;
+  EXPECT_TRUE(selection_is_sound(mg, decided, selected));
+  EXPECT_TRUE(decided);
+  EXPECT_EQ(selected, 1u);
+  EXPECT_EQ(mg.cut_non_disk_regions(), 2u);  // two lines across
+  EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_TRUE(selection_is_sound(mg, decided, selected));
+  EXPECT_TRUE(decided);
+  EXPECT_EQ(selected, 0u);
+}
+
+TEST(RegionSelection, AClosedRegionWithoutBoundaryIsLeftToTheFullAnalysis) {
+  Mesh m;
+  qmp::make_torus(m, 24, 8);  // no path, no border: no loop accounts for its faces
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  bool decided = true;
+  std::size_t selected = 0;
+  EXPECT_TRUE(selection_is_sound(mg, decided, selected));
+  EXPECT_FALSE(decided);
+  EXPECT_GT(mg.cut_non_disk_regions(), 0u);
+  EXPECT_TRUE(is_valid(mg, m));
+}
+
+TEST(RegionSelection, SharedMeshesAfterEachTracing) {
+  const std::filesystem::path root = shared_meshes();
+  if (root.empty()) GTEST_SKIP() << "../shared/meshes not found";
+  std::size_t meshes = 0, decided_count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    const std::string ext = entry.path().extension().string();
+    if (!entry.is_regular_file() || (ext != ".obj" && ext != ".off" && ext != ".ply")) continue;
+    if (entry.path().parent_path().filename() == "bad") continue;
+    Mesh m;
+    try {
+      qmp::IO::read_quad_mesh(entry.path().string(), m);
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (num_faces(m) > 60000) continue;
+    ++meshes;
+    for (int variant = 0; variant < 2; ++variant) {
+      qmp::Motorcycle_graph<Mesh> mg(m);
+      mg.add_extraordinary_seeds();
+      if (variant == 1) {  // feature curves turn and end inside regions: loops with concave fans
+        mg.add_feature_curves();
+        mg.trace(qmp::Dihedral_speed());
+      } else {
+        mg.trace();
+      }
+      bool decided = false;
+      std::size_t selected = 0;
+      EXPECT_TRUE(selection_is_sound(mg, decided, selected)) << entry.path() << " variant " << variant;
+      decided_count += decided;
+      mg.cut_non_disk_regions();
+      EXPECT_TRUE(selection_is_sound(mg, decided, selected)) << entry.path() << " after the cuts";
+      EXPECT_TRUE(decided && selected == 0) << entry.path() << ": after the cuts, every region is a grid disk";
+    }
+  }
+  EXPECT_GT(meshes, 0u);
+  EXPECT_GT(decided_count, 0u);
+}
