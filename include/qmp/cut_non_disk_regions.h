@@ -15,6 +15,11 @@
 /// (`internal::Region_shape::defect()`: topology first, then the vertices where the region touches
 /// itself) is kept, the others are undone. A cylinder needs two lines across (one leaves a patch
 /// touching itself along the line), a torus a loop and then lines across.
+///
+/// Cost: the regions to analyse are found from the boundary loops of the paths
+/// (`internal::regions_to_analyse()`): a loop with four convex corners and nothing else is a grid disk
+/// without visiting its faces, so a partition whose regions are all grid disks costs its paths and one
+/// pass over the vertices, not the faces of the mesh.
 #ifndef QMP_CUT_NON_DISK_REGIONS_H
 #define QMP_CUT_NON_DISK_REGIONS_H
 

@@ -28,13 +28,16 @@ class Flat_path_remover {
     double g = flipper_.total_cost();
     stats.cost_before = g;
     std::vector<char> tried(s_.paths.size(), 0);
+    // F(W) of every path, updated for the paths a kept removal changed
+    std::vector<double> cost(s_.paths.size());
+    for (std::size_t p = 0; p < s_.paths.size(); ++p) cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
     for (;;) {
       int best = -1;
       double best_cost = options.eta;
       for (std::size_t p = 0; p < s_.paths.size(); ++p) {
         const Path_record& r = s_.paths[p];
         if (tried[p] || r.kind == Path_kind::cut || r.number_of_edges() <= r.fixed_edges) continue;
-        const double c = options.cost(m_, r, flipper_.theta());
+        const double c = cost[p];
         if (c > best_cost) {
           best_cost = c;
           best = static_cast<int>(p);
@@ -47,7 +50,7 @@ class Flat_path_remover {
       // the edges at both ends of the removed part, as halfedges leaving the end vertices
       const int first = m_.halfedge(w.vertices[k0], w.vertices[k0 + 1]);
       const int last = m_.halfedge(w.last(), w.vertices[w.vertices.size() - 2]);
-      flipper_.enumerate();
+      flipper_.index_path_ends();
       const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
       ++stats.tried;
       bool keep = delta <= 1e-9;
@@ -61,6 +64,13 @@ class Flat_path_remover {
         ++stats.rejected_structure;
       }
       if (keep) {
+        s_.for_each_changed_path([&](int p) {
+          if (static_cast<std::size_t>(p) >= cost.size()) {
+            cost.resize(p + 1);
+            tried.resize(p + 1, 0);
+          }
+          cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
+        });
         flipper_.commit();
         g += delta;
         ++stats.removed;

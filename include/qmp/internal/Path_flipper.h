@@ -48,7 +48,7 @@ struct Ignore_flips {
 };
 
 /// The PF operation and the searches. Its edits go through the state's change log: `apply()`
-/// opens it, `undo()` and `commit()` close it. Flat path removal uses `enumerate()`, `apply()`,
+/// opens it, `undo()` and `commit()` close it. Flat path removal uses `index_path_ends()`, `apply()`,
 /// `touched_regions_are_grids()`, `undo()` and `commit()` for its own removals.
 template <typename SpeedPolicy, typename SeedOrder>
 class Path_flipper {
@@ -88,20 +88,26 @@ class Path_flipper {
             Cached entry;
             entry.delta = apply(c);
             entry.vertex = s_.paths[c.path].vertices[c.position];
-            entry.footprint = footprint_;
+            entry.generation = ++generation_;
+            for (int v : footprint_) watchers_[v].emplace_back(key(c), entry.generation);
             undo();
             ++stats.candidates_evaluated;
-            it = cache_.insert_or_assign(key(c), std::move(entry)).first;
+            it = cache_.insert_or_assign(key(c), entry).first;
           }
           c.delta = it->second.rejected ? 0. : it->second.delta;
         }
         // Deltas that differ by rounding only (a rescaled or translated copy of the mesh has other
         // last bits) count as equal: candidates are ordered on a grid of `improvement`, ties in
-        // the order of enumeration.
-        std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-          return std::llround(a.delta / improvement) < std::llround(b.delta / improvement);
-        });
-        for (const Candidate& c : candidates) {
+        // the order of enumeration. Only those below the grid's 0 can be tried (the others come
+        // after the first that does not improve G_W), so only those are sorted.
+        ranked_.clear();
+        for (std::size_t i = 0; i < candidates.size(); ++i) {
+          const long long rank = std::llround(candidates[i].delta / improvement);
+          if (rank < 0) ranked_.emplace_back(rank, i);
+        }
+        std::sort(ranked_.begin(), ranked_.end());  // by rank, then by enumeration
+        for (const std::pair<long long, std::size_t>& r : ranked_) {
+          const Candidate& c = candidates[r.second];
           if (!(c.delta < -improvement)) break;
           const double delta = apply(c);
           if (touched_regions_are_grids()) {
@@ -142,7 +148,7 @@ class Path_flipper {
         static_cast<std::size_t>(position) < w.fixed_edges || w.fixed_edges == w.number_of_edges() ||
         m_.is_extraordinary(w.last()))
       return false;
-    enumerate();
+    index_path_ends();
     apply(Candidate{path, position});
     if (!touched_regions_are_grids()) {
       undo();
@@ -152,19 +158,36 @@ class Path_flipper {
     return true;
   }
 
+  // The paths ending at each vertex, as lists in increasing order of path, which `apply()` reads:
+  // what `enumerate()` does first, and all that an operation other than a search needs. Only the
+  // vertices set by the last call are cleared, so that a call costs the paths, not the mesh.
+  void index_path_ends() {
+    if (ending_head_.size() != static_cast<std::size_t>(m_.number_of_vertices()))
+      ending_head_.assign(m_.number_of_vertices(), -1);
+    for (int v : ending_vertices_) ending_head_[v] = -1;
+    ending_vertices_.clear();
+    ending_next_.assign(s_.paths.size(), -1);
+    for (std::size_t p = s_.paths.size(); p-- > 0;) {
+      const int v = s_.paths[p].last();
+      if (ending_head_[v] == -1) ending_vertices_.push_back(v);
+      ending_next_[p] = ending_head_[v];
+      ending_head_[v] = static_cast<int>(p);
+    }
+  }
+
   // Every (path, k) where k >= 1, the path's end is not extraordinary, and another path ends at v_k.
   std::vector<Candidate> enumerate() {
-    ending_at_.assign(m_.number_of_vertices(), std::vector<int>());
-    for (std::size_t p = 0; p < s_.paths.size(); ++p) ending_at_[s_.paths[p].last()].push_back(static_cast<int>(p));
+    index_path_ends();
     std::vector<Candidate> result;
     for (std::size_t p = 0; p < s_.paths.size(); ++p) {
       const Path_record& w = s_.paths[p];
       // cuts keep every region a disk; a path that is all feature curve is fixed
       if (w.kind == Path_kind::cut || w.fixed_edges == w.number_of_edges() || m_.is_extraordinary(w.last())) continue;
       for (std::size_t k = std::max<std::size_t>(1, w.fixed_edges); k < w.vertices.size(); ++k) {
-        const std::vector<int>& e = ending_at_[w.vertices[k]];
-        if (std::any_of(e.begin(), e.end(), [&](int q) { return q != static_cast<int>(p); }))
-          result.push_back(Candidate{static_cast<int>(p), static_cast<int>(k)});
+        bool other = false;
+        for (int q = ending_head_[w.vertices[k]]; q != -1 && !other; q = ending_next_[q])
+          other = q != static_cast<int>(p);
+        if (other) result.push_back(Candidate{static_cast<int>(p), static_cast<int>(k)});
       }
     }
     return result;
@@ -179,7 +202,7 @@ class Path_flipper {
     footprint_ = tail;
     std::vector<int> freed;
     for (int v : tail)
-      for (int q : ending_at_[v])
+      for (int q = ending_head_[v]; q != -1; q = ending_next_[q])
         if (q != c.path && std::find(freed.begin(), freed.end(), q) == freed.end()) freed.push_back(q);
     double before = path_cost(w);
     for (int q : freed) before += path_cost(s_.paths[q]);
@@ -275,9 +298,9 @@ class Path_flipper {
  private:
   struct Cached {
     double delta = 0;
-    int vertex = -1;        // v_k when evaluated
-    bool rejected = false;  // applying it broke a region
-    std::vector<int> footprint;
+    int vertex = -1;               // v_k when evaluated
+    bool rejected = false;         // applying it broke a region
+    std::uint64_t generation = 0;  // tells this evaluation's entries in `watchers_` from older ones
   };
   static std::uint64_t key(const Candidate& c) {
     return (static_cast<std::uint64_t>(c.path) << 32) | static_cast<std::uint32_t>(c.position);
@@ -285,20 +308,23 @@ class Path_flipper {
 
   // After an operation is applied, before its log is closed: drop the cached candidates whose
   // footprint contains a vertex whose status, or an incident edge's owner, the operation changed.
+  // Each evaluation registered itself with the vertices of its footprint (`watchers_`), so this
+  // costs what the operation changed, not the cache.
   void forget_touched_candidates() {
-    if (changed_stamp_.size() != static_cast<std::size_t>(m_.number_of_vertices()))
-      changed_stamp_.assign(m_.number_of_vertices(), 0);
-    ++stamp_;
-    s_.for_each_changed_edge(
-        [&](int e) { changed_stamp_[m_.target[2 * e]] = changed_stamp_[m_.target[2 * e + 1]] = stamp_; });
-    s_.for_each_changed_vertex([&](int v) { changed_stamp_[v] = stamp_; });
-    for (auto it = cache_.begin(); it != cache_.end();) {
-      const std::vector<int>& f = it->second.footprint;
-      if (std::any_of(f.begin(), f.end(), [&](int v) { return changed_stamp_[v] == stamp_; }))
-        it = cache_.erase(it);
-      else
-        ++it;
-    }
+    auto forget = [&](int v) {
+      auto w = watchers_.find(v);
+      if (w == watchers_.end()) return;
+      for (const std::pair<std::uint64_t, std::uint64_t>& k : w->second) {
+        auto it = cache_.find(k.first);
+        if (it != cache_.end() && it->second.generation == k.second) cache_.erase(it);
+      }
+      watchers_.erase(w);  // its entries are all gone: erased now, or replaced before
+    };
+    s_.for_each_changed_edge([&](int e) {
+      forget(m_.target[2 * e]);
+      forget(m_.target[2 * e + 1]);
+    });
+    s_.for_each_changed_vertex(forget);
   }
   // A change is: G_W must drop by more than rounding noise.
   static constexpr double improvement = 1e-9;
@@ -319,12 +345,16 @@ class Path_flipper {
   SeedOrder prefer_;
   Path_cost cost_;
   Region_checker checker_;
-  std::vector<std::vector<int>> ending_at_;
+  // set by index_path_ends(): the first path ending at each vertex (-1 if none), the next path ending at
+  // the same vertex as each path, the vertices with a first path
+  std::vector<int> ending_head_, ending_next_, ending_vertices_;
   std::vector<int> touched_edges_;  // edges the operation released (truncated, or taken back)
   std::vector<int> footprint_;      // vertices the last apply() read or changed
   std::unordered_map<std::uint64_t, Cached> cache_;
-  std::vector<unsigned> changed_stamp_;
-  unsigned stamp_ = 0;
+  std::vector<std::pair<long long, std::size_t>> ranked_;  // greedy search: (rank, candidate) of the improving ones
+  // per vertex: the cached evaluations (key, generation) whose footprint holds it
+  std::unordered_map<int, std::vector<std::pair<std::uint64_t, std::uint64_t>>> watchers_;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace internal

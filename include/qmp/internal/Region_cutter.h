@@ -218,7 +218,7 @@ inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Reg
     for (const std::vector<int>& r : result) covered += static_cast<long long>(r.size());
   }
   for (const std::pair<int, long long>& g : grids)
-    if (!checker.in_last_regions(g.first)) covered += g.second;
+    if (seeds.empty() || !checker.in_last_regions(g.first)) covered += g.second;
   if (covered != m.number_of_faces()) return false;
   for (std::vector<int>& r : result) std::sort(r.begin(), r.end());
   std::sort(result.begin(), result.end(),

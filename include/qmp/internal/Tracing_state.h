@@ -121,6 +121,13 @@ class Tracing_state {
   void for_each_changed_vertex(const F& f) const {
     for (const auto& c : vertex_log_) f(c.first);
   }
+  /// The paths that existed at `begin_changes()` and were handed out by `path_to_change()` since
+  /// (each once), then the paths added since; every path an edit may have changed.
+  template <typename F>
+  void for_each_changed_path(const F& f) const {
+    for (const auto& c : path_log_) f(c.first);
+    for (std::size_t p = paths_before_; p < paths.size(); ++p) f(static_cast<int>(p));
+  }
 
  private:
   void clear_log() {
