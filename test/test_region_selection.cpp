@@ -86,8 +86,9 @@ TEST(RegionSelection, AnnuliAreSelected) {
   EXPECT_TRUE(selection_is_sound(mg, decided, selected));
   EXPECT_TRUE(decided);
   EXPECT_EQ(selected, 1u);
-  EXPECT_EQ(mg.cut_non_disk_regions(), 2u);  // two lines across
+  EXPECT_GT(mg.cut_non_disk_regions(), 0u);
   EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_EQ(mg.statistics().patches, 2u);  // two lines across
   EXPECT_TRUE(selection_is_sound(mg, decided, selected));
   EXPECT_TRUE(decided);
   EXPECT_EQ(selected, 0u);
