@@ -54,10 +54,10 @@ bool has_finite_coordinates(const Point& p) {
 
 // Every face a quad of four distinct vertices with indices in range; copied into `faces`.
 template <typename PolygonRange>
-void check_soup_faces(std::size_t nv, const PolygonRange& polygons, std::vector<std::array<std::size_t, 4>>& faces) {
+void check_soup_faces(std::size_t nv, const PolygonRange& polygons, std::vector<std::array<std::uint32_t, 4>>& faces) {
   using E = Invalid_mesh_error::Element;
   faces.clear();
-  faces.reserve(polygons.size());
+  faces.reserve(static_cast<std::size_t>(std::distance(std::begin(polygons), std::end(polygons))));
   std::size_t f = 0;
   for (const auto& polygon : polygons) {
     if (polygon.size() != 4) {
@@ -65,7 +65,8 @@ void check_soup_faces(std::size_t nv, const PolygonRange& polygons, std::vector<
       out << "face " << f << " has " << polygon.size() << " vertices; qmp needs a pure quad mesh";
       throw Invalid_mesh_error(out.str(), E::face, f);
     }
-    const std::array<std::size_t, 4> q{polygon[0], polygon[1], polygon[2], polygon[3]};
+    const std::array<std::size_t, 4> q{static_cast<std::size_t>(polygon[0]), static_cast<std::size_t>(polygon[1]),
+                                       static_cast<std::size_t>(polygon[2]), static_cast<std::size_t>(polygon[3])};
     for (std::size_t i = 0; i < 4; ++i) {
       if (q[i] >= nv) {
         std::ostringstream out;
@@ -74,7 +75,7 @@ void check_soup_faces(std::size_t nv, const PolygonRange& polygons, std::vector<
         bool one_based = true;  // the usual cause: a file written with indices counted from 1
         for (const auto& p : polygons)
           for (std::size_t j = 0; j < p.size() && one_based; ++j)
-            if (p[j] == 0) one_based = false;
+            if (static_cast<std::size_t>(p[j]) == 0) one_based = false;
         if (one_based) out << "; the faces never use vertex 0, the file seems to count vertices from 1";
         throw Invalid_mesh_error(out.str(), E::face, f);
       }
@@ -85,7 +86,8 @@ void check_soup_faces(std::size_t nv, const PolygonRange& polygons, std::vector<
           throw Invalid_mesh_error(out.str(), E::face, f);
         }
     }
-    faces.push_back(q);
+    faces.push_back({static_cast<std::uint32_t>(q[0]), static_cast<std::uint32_t>(q[1]),
+                     static_cast<std::uint32_t>(q[2]), static_cast<std::uint32_t>(q[3])});
     ++f;
   }
 }
@@ -104,84 +106,106 @@ void check_soup_coordinates(const PointRange& points) {
   }
 }
 
-// The edges of a quad soup: side i of face f goes faces[f][i] -> faces[f][i+1]; `across[4f+i]` is
-// the other face on that edge (nf on a border).
+// The edges of a quad soup. Side i of face f, the halfedge h = 4f + i, goes faces[f][i] ->
+// faces[f][i+1]; `opposite[h]` is the other side on that edge (`border` when there is none).
+// Vertex indices are 32-bit (a soup has fewer than 2^32 vertices: each takes bytes of a file).
 struct Soup_edges {
-  struct Side {
-    std::uint64_t edge;
-    std::uint32_t face, side;
-    bool operator<(const Side& o) const {
-      return edge != o.edge ? edge < o.edge : face != o.face ? face < o.face : side < o.side;
-    }
-  };
-  const std::vector<std::array<std::size_t, 4>>& faces;
-  std::vector<Side> sides;  // sorted by edge, then face: the sides of one edge are adjacent
-  std::vector<std::size_t> across;
+  static constexpr std::uint32_t border = 0xffffffffu;
+  const std::vector<std::array<std::uint32_t, 4>>& faces;
+  std::size_t nv = 0;
+  // The sides grouped by edge: the sides of edge {a, b} (a < b) are adjacent in `sides`, in the
+  // bucket of a (`bucket[a]` to `bucket[a+1]`), ordered by b, then face, then side.
+  std::vector<std::uint32_t> sides;
+  std::vector<std::uint32_t> bucket;
+  std::vector<std::uint32_t> opposite;
 
   std::size_t size() const { return faces.size(); }
-  static std::uint64_t key(std::size_t a, std::size_t b) {
-    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint64_t>(std::max(a, b));
-  }
-  /// Does face g go a -> b?
-  bool traverses(std::size_t g, std::size_t a, std::size_t b) const {
-    for (std::size_t j = 0; j < 4; ++j)
-      if (faces[g][j] == a && faces[g][(j + 1) % 4] == b) return true;
-    return false;
-  }
+  std::uint32_t source(std::uint32_t h) const { return faces[h >> 2][h & 3]; }
+  std::uint32_t target(std::uint32_t h) const { return faces[h >> 2][(h + 1) & 3]; }
+  std::uint32_t low(std::uint32_t h) const { return std::min(source(h), target(h)); }
+  std::uint32_t high(std::uint32_t h) const { return std::max(source(h), target(h)); }
   /// The face across side i of face g, or size().
-  std::size_t neighbour(std::size_t g, std::size_t i) const { return across[4 * g + i]; }
+  std::size_t neighbour(std::size_t g, std::size_t i) const {
+    const std::uint32_t o = opposite[4 * g + i];
+    return o == border ? size() : static_cast<std::size_t>(o >> 2);
+  }
 };
 
-// The sorted sides of every face. (A hash map of edges costs eight times more on a million quads.)
+// The sides of every face grouped by edge, in linear time: a counting sort on the edge's lower
+// vertex (stable, so a bucket holds its sides in face order), then an insertion sort of each bucket
+// on the higher vertex (a bucket holds a few sides: about half a vertex's degree, twice).
 inline void sort_soup_sides(Soup_edges& e) {
-  const std::size_t nf = e.size();
-  e.sides.clear();
-  e.sides.reserve(4 * nf);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (std::uint32_t i = 0; i < 4; ++i)
-      e.sides.push_back({Soup_edges::key(e.faces[f][i], e.faces[f][(i + 1) % 4]), static_cast<std::uint32_t>(f), i});
-  std::sort(e.sides.begin(), e.sides.end());
+  const std::size_t nf = e.size(), nv = e.nv;
+  const std::size_t ns = 4 * nf;
+  e.bucket.assign(nv + 1, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::array<std::uint32_t, 4>& q = e.faces[f];
+    for (std::size_t i = 0; i < 4; ++i) ++e.bucket[std::min(q[i], q[(i + 1) & 3]) + 1];
+  }
+  for (std::size_t v = 0; v < nv; ++v) e.bucket[v + 1] += e.bucket[v];
+  e.sides.resize(ns);
+  {
+    std::vector<std::uint32_t> fill(e.bucket.begin(), e.bucket.end() - 1);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::array<std::uint32_t, 4>& q = e.faces[f];
+      for (std::size_t i = 0; i < 4; ++i)
+        e.sides[fill[std::min(q[i], q[(i + 1) & 3])]++] = static_cast<std::uint32_t>(4 * f + i);
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::size_t b = e.bucket[v], end = e.bucket[v + 1];
+    for (std::size_t k = b + 1; k < end; ++k) {  // stable: equal higher vertices keep the face order
+      const std::uint32_t h = e.sides[k], key = e.high(h);
+      std::size_t j = k;
+      while (j > b && e.high(e.sides[j - 1]) > key) {
+        e.sides[j] = e.sides[j - 1];
+        --j;
+      }
+      e.sides[j] = h;
+    }
+  }
 }
 
 // At most two faces on an edge: report the edge whose third face comes first in the file, as a
 // reader going through the faces in order would meet it.
 inline void check_soup_edge_manifold(const Soup_edges& e) {
-  using Side = Soup_edges::Side;
-  const std::vector<Side>& sides = e.sides;
-  const Side* third = nullptr;
-  for (std::size_t k = 0; k + 2 < sides.size(); ++k)
-    if (sides[k].edge == sides[k + 2].edge && (k == 0 || sides[k - 1].edge != sides[k].edge) &&
-        (third == nullptr || sides[k + 2].face < third->face ||
-         (sides[k + 2].face == third->face && sides[k + 2].side < third->side)))
-      third = &sides[k + 2];
-  if (third == nullptr) return;
-  const Side* first = third - 2;
-  const std::size_t a = static_cast<std::size_t>(third->edge >> 32),
-                    b = static_cast<std::size_t>(third->edge & 0xffffffffu);
+  const std::vector<std::uint32_t>& sides = e.sides;
+  std::size_t third = sides.size();
+  for (std::size_t k = 0; k + 2 < sides.size();) {
+    std::size_t end = k + 1;
+    const std::uint32_t a = e.low(sides[k]), b = e.high(sides[k]);
+    while (end < sides.size() && e.low(sides[end]) == a && e.high(sides[end]) == b) ++end;
+    if (end - k >= 3 && (third == sides.size() || sides[k + 2] < sides[third])) third = k + 2;
+    k = end;
+  }
+  if (third == sides.size()) return;
+  const std::uint32_t h = sides[third];
   std::ostringstream out;
-  out << edge_name(a, b) << " is shared by more than two faces (faces " << first[0].face << ", " << first[1].face
-      << " and " << first[2].face << "): the mesh is not edge-manifold";
-  throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::edge, third->face);
+  out << edge_name(e.low(h), e.high(h)) << " is shared by more than two faces (faces " << (sides[third - 2] >> 2)
+      << ", " << (sides[third - 1] >> 2) << " and " << (h >> 2) << "): the mesh is not edge-manifold";
+  throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::edge, h >> 2);
 }
 
-// `across`, in one pass over the sorted sides of an edge-manifold soup.
+// `opposite`, in one pass over the grouped sides of an edge-manifold soup; `sides` and `bucket`
+// are released.
 inline void pair_soup_sides(Soup_edges& e) {
-  const std::size_t nf = e.size();
-  e.across.assign(4 * nf, nf);
-  for (std::size_t k = 0; k + 1 < e.sides.size(); ++k) {
-    const Soup_edges::Side &s = e.sides[k], &t = e.sides[k + 1];
-    if (s.edge != t.edge) continue;
-    e.across[4 * std::size_t(s.face) + s.side] = t.face;
-    e.across[4 * std::size_t(t.face) + t.side] = s.face;
+  e.opposite.assign(4 * e.size(), Soup_edges::border);
+  const std::vector<std::uint32_t>& sides = e.sides;
+  for (std::size_t k = 0; k + 1 < sides.size(); ++k) {
+    const std::uint32_t s = sides[k], t = sides[k + 1];
+    if (e.low(s) != e.low(t) || e.high(s) != e.high(t)) continue;
+    e.opposite[s] = t;
+    e.opposite[t] = s;
     ++k;
   }
+  std::vector<std::uint32_t>().swap(e.sides);
+  std::vector<std::uint32_t>().swap(e.bucket);
 }
 
 // The faces of the component of `root` that `flip` (filled from -1) says to flip, or a conflict.
-inline void orient_soup_component(const Soup_edges& e, std::size_t root, std::vector<int>& flip,
-                                  std::vector<std::size_t>& component) {
-  const std::size_t nf = e.size();
-  std::vector<std::size_t> stack{root};
+inline void orient_soup_component(const Soup_edges& e, std::size_t root, std::vector<signed char>& flip,
+                                  std::vector<std::size_t>& stack, std::vector<std::size_t>& component) {
+  stack.assign(1, root);
   component.clear();
   flip[root] = 0;
   bool orientable = true;
@@ -191,11 +215,12 @@ inline void orient_soup_component(const Soup_edges& e, std::size_t root, std::ve
     stack.pop_back();
     component.push_back(g);
     for (std::size_t i = 0; i < 4; ++i) {
-      const std::size_t a = e.faces[g][i], b = e.faces[g][(i + 1) % 4];
-      const std::size_t h = e.neighbour(g, i);
-      if (h == nf) continue;
-      // g traverses a -> b; h agrees with g if it traverses b -> a.
-      const int wanted = flip[g] ^ (e.traverses(h, a, b) ? 1 : 0);
+      const std::uint32_t o = e.opposite[4 * g + i];
+      if (o == Soup_edges::border) continue;
+      const std::size_t a = e.faces[g][i], b = e.faces[g][(i + 1) & 3];
+      const std::size_t h = o >> 2;
+      // g traverses a -> b; h agrees with g if it traverses b -> a (its side on the edge starts at b).
+      const signed char wanted = static_cast<signed char>(flip[g] ^ (e.source(o) == a ? 1 : 0));
       if (flip[h] == -1) {
         flip[h] = wanted;
         stack.push_back(h);
@@ -217,13 +242,13 @@ inline void orient_soup_component(const Soup_edges& e, std::size_t root, std::ve
 // first face; the faces that would need flipping are the minority and are named.
 inline void check_soup_orientation(const Soup_edges& e) {
   const std::size_t nf = e.size();
-  std::vector<int> flip(nf, -1);
-  std::vector<std::size_t> component;
+  std::vector<signed char> flip(nf, -1);
+  std::vector<std::size_t> stack, component;
   for (std::size_t root = 0; root < nf; ++root) {
     if (flip[root] != -1) continue;
-    orient_soup_component(e, root, flip, component);
+    orient_soup_component(e, root, flip, stack, component);
     std::size_t flipped = 0;
-    for (std::size_t g : component) flipped += flip[g];
+    for (std::size_t g : component) flipped += static_cast<std::size_t>(flip[g]);
     if (flipped == 0 || flipped == component.size()) continue;
     const int minority = 2 * flipped <= component.size() ? 1 : 0;
     std::size_t offender = nf;
@@ -232,10 +257,10 @@ inline void check_soup_orientation(const Soup_edges& e) {
     std::ostringstream out;
     out << "face " << offender << " is oriented inconsistently with its neighbours";
     for (std::size_t i = 0; i < 4; ++i) {
-      const std::size_t a = e.faces[offender][i], b = e.faces[offender][(i + 1) % 4];
-      const std::size_t other = e.neighbour(offender, i);
-      if (other != nf && e.traverses(other, a, b)) {
-        out << " (it traverses " << edge_name(a, b) << " in the same direction as face " << other << ")";
+      const std::size_t a = e.faces[offender][i], b = e.faces[offender][(i + 1) & 3];
+      const std::uint32_t o = e.opposite[4 * offender + i];
+      if (o != Soup_edges::border && e.source(o) == a) {
+        out << " (it traverses " << edge_name(a, b) << " in the same direction as face " << (o >> 2) << ")";
         break;
       }
     }
@@ -243,41 +268,72 @@ inline void check_soup_orientation(const Soup_edges& e) {
   }
 }
 
-// The faces around each vertex form one fan (corners joined across shared edges).
+// The faces around each vertex form one fan (corners joined across shared edges). Run on a
+// consistently oriented soup: corner (f, i) at v = faces[f][i] is joined across its outgoing side
+// 4f + i to the corner after the opposite side, and across its incoming side to the corner of the
+// opposite side, so that each fan is walked once, from its first corner in the file's order.
 inline void check_soup_vertex_fans(const Soup_edges& e, std::size_t nv) {
-  const std::size_t nf = e.size();
-  const auto& faces = e.faces;
-  std::vector<std::size_t> parent(4 * nf);
-  for (std::size_t c = 0; c < parent.size(); ++c) parent[c] = c;
-  auto find = [&](std::size_t c) {
-    while (parent[c] != c) c = parent[c] = parent[parent[c]];
-    return c;
-  };
-  // corner (f, i) sits at faces[f][i]; it is joined to the corner of the neighbour across the edge
-  // faces[f][i] -> faces[f][i+1], at the same vertex.
-  for (std::size_t f = 0; f < nf; ++f)
-    for (std::size_t i = 0; i < 4; ++i) {
-      const std::size_t a = faces[f][i], b = faces[f][(i + 1) % 4];
-      const std::size_t g = e.neighbour(f, i);
-      if (g == nf) continue;
-      for (std::size_t j = 0; j < 4; ++j) {
-        if (faces[g][j] == a) parent[find(4 * f + i)] = find(4 * g + j);
-        if (faces[g][j] == b) parent[find(4 * f + (i + 1) % 4)] = find(4 * g + j);
+  const std::size_t nc = 4 * e.size();
+  constexpr std::uint32_t none = Soup_edges::border;
+  std::vector<std::uint32_t> fan(nc, none);  // the fan of each corner: its first corner
+  for (std::size_t c0 = 0; c0 < nc; ++c0) {
+    if (fan[c0] != none) continue;
+    const std::uint32_t id = static_cast<std::uint32_t>(c0);
+    fan[c0] = id;
+    std::uint32_t c = id;
+    bool closed = false;
+    for (;;) {  // across the outgoing side
+      const std::uint32_t o = e.opposite[c];
+      if (o == none) break;
+      c = (o & ~3u) | ((o + 1) & 3u);
+      if (c == id) {
+        closed = true;
+        break;
       }
+      fan[c] = id;
     }
-  std::vector<std::size_t> fan_of_vertex(nv, parent.size());
-  for (std::size_t f = 0; f < nf; ++f)
-    for (std::size_t i = 0; i < 4; ++i) {
-      const std::size_t vtx = faces[f][i], root = find(4 * f + i);
-      if (fan_of_vertex[vtx] == parent.size()) {
-        fan_of_vertex[vtx] = root;
-      } else if (fan_of_vertex[vtx] != root) {
-        std::ostringstream out;
-        out << "vertex " << vtx << " is non-manifold: its faces form more than one fan (face " << f
-            << " does not connect to the others across edges)";
-        throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::vertex, vtx);
-      }
+    if (closed) continue;
+    c = id;
+    for (;;) {  // across the incoming side
+      const std::uint32_t o = e.opposite[(c & ~3u) | ((c + 3) & 3u)];
+      if (o == none) break;
+      c = o;
+      fan[c] = id;
     }
+  }
+  std::vector<std::uint32_t> fan_of_vertex(nv, none);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::size_t vtx = e.faces[c >> 2][c & 3];
+    if (fan_of_vertex[vtx] == none) {
+      fan_of_vertex[vtx] = fan[c];
+    } else if (fan_of_vertex[vtx] != fan[c]) {
+      std::ostringstream out;
+      out << "vertex " << vtx << " is non-manifold: its faces form more than one fan (face " << (c >> 2)
+          << " does not connect to the others across edges)";
+      throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::vertex, vtx);
+    }
+  }
+}
+
+// `validate_quad_soup()`, keeping what it found: the quads and the opposite of each side, from
+// which a halfedge mesh can be built without searching for its edges again.
+template <typename PointRange, typename PolygonRange>
+void validate_quad_soup(const PointRange& points, const PolygonRange& polygons,
+                        std::vector<std::array<std::uint32_t, 4>>& faces, std::vector<std::uint32_t>& opposite) {
+  if (std::begin(polygons) == std::end(polygons)) throw Invalid_mesh_error("the mesh is empty: it has no faces");
+  const std::size_t nv = static_cast<std::size_t>(std::distance(std::begin(points), std::end(points)));
+  const std::size_t nf = static_cast<std::size_t>(std::distance(std::begin(polygons), std::end(polygons)));
+  if (nv >= Soup_edges::border || nf >= Soup_edges::border / 4)
+    throw Invalid_mesh_error("the mesh has 2^32 vertices or 2^30 faces or more; qmp reads fewer");
+  check_soup_faces(nv, polygons, faces);
+  check_soup_coordinates(points);
+  Soup_edges edges{faces, nv, {}, {}, {}};
+  sort_soup_sides(edges);
+  check_soup_edge_manifold(edges);
+  pair_soup_sides(edges);
+  check_soup_orientation(edges);
+  check_soup_vertex_fans(edges, nv);
+  opposite.swap(edges.opposite);
 }
 
 }  // namespace internal
@@ -287,16 +343,9 @@ inline void check_soup_vertex_fans(const Soup_edges& e, std::size_t nv) {
 /// \throws Invalid_mesh_error naming the first offending face, vertex or edge.
 template <typename PointRange, typename PolygonRange>
 void validate_quad_soup(const PointRange& points, const PolygonRange& polygons) {
-  if (polygons.size() == 0) throw Invalid_mesh_error("the mesh is empty: it has no faces");
-  std::vector<std::array<std::size_t, 4>> faces;
-  internal::check_soup_faces(points.size(), polygons, faces);
-  internal::check_soup_coordinates(points);
-  internal::Soup_edges edges{faces, {}, {}};
-  internal::sort_soup_sides(edges);
-  internal::check_soup_edge_manifold(edges);
-  internal::pair_soup_sides(edges);
-  internal::check_soup_orientation(edges);
-  internal::check_soup_vertex_fans(edges, points.size());
+  std::vector<std::array<std::uint32_t, 4>> faces;
+  std::vector<std::uint32_t> opposite;
+  internal::validate_quad_soup(points, polygons, faces, opposite);
 }
 
 /// Checks that `g` is a valid input of qmp: non-empty, every face a quad with four distinct
