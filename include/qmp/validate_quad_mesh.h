@@ -271,15 +271,25 @@ inline void check_soup_orientation(const Soup_edges& e) {
 // The faces around each vertex form one fan (corners joined across shared edges). Run on a
 // consistently oriented soup: corner (f, i) at v = faces[f][i] is joined across its outgoing side
 // 4f + i to the corner after the opposite side, and across its incoming side to the corner of the
-// opposite side, so that each fan is walked once, from its first corner in the file's order.
+// opposite side. The fans are walked in the order of their first corners; the first corner at
+// which a vertex meets a second fan is the one named (the first corner, in the file's order, whose
+// fan is not the fan of its vertex's first corner).
 inline void check_soup_vertex_fans(const Soup_edges& e, std::size_t nv) {
   const std::size_t nc = 4 * e.size();
   constexpr std::uint32_t none = Soup_edges::border;
-  std::vector<std::uint32_t> fan(nc, none);  // the fan of each corner: its first corner
+  std::vector<bool> walked(nc, false), has_fan(nv, false);
   for (std::size_t c0 = 0; c0 < nc; ++c0) {
-    if (fan[c0] != none) continue;
+    if (walked[c0]) continue;
+    const std::size_t vtx = e.faces[c0 >> 2][c0 & 3];
+    if (has_fan[vtx]) {
+      std::ostringstream out;
+      out << "vertex " << vtx << " is non-manifold: its faces form more than one fan (face " << (c0 >> 2)
+          << " does not connect to the others across edges)";
+      throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::vertex, vtx);
+    }
+    has_fan[vtx] = true;
+    walked[c0] = true;
     const std::uint32_t id = static_cast<std::uint32_t>(c0);
-    fan[c0] = id;
     std::uint32_t c = id;
     bool closed = false;
     for (;;) {  // across the outgoing side
@@ -290,7 +300,7 @@ inline void check_soup_vertex_fans(const Soup_edges& e, std::size_t nv) {
         closed = true;
         break;
       }
-      fan[c] = id;
+      walked[c] = true;
     }
     if (closed) continue;
     c = id;
@@ -298,19 +308,7 @@ inline void check_soup_vertex_fans(const Soup_edges& e, std::size_t nv) {
       const std::uint32_t o = e.opposite[(c & ~3u) | ((c + 3) & 3u)];
       if (o == none) break;
       c = o;
-      fan[c] = id;
-    }
-  }
-  std::vector<std::uint32_t> fan_of_vertex(nv, none);
-  for (std::size_t c = 0; c < nc; ++c) {
-    const std::size_t vtx = e.faces[c >> 2][c & 3];
-    if (fan_of_vertex[vtx] == none) {
-      fan_of_vertex[vtx] = fan[c];
-    } else if (fan_of_vertex[vtx] != fan[c]) {
-      std::ostringstream out;
-      out << "vertex " << vtx << " is non-manifold: its faces form more than one fan (face " << (c >> 2)
-          << " does not connect to the others across edges)";
-      throw Invalid_mesh_error(out.str(), Invalid_mesh_error::Element::vertex, vtx);
+      walked[c] = true;
     }
   }
 }
