@@ -763,7 +763,7 @@ void read_flat_polygon_soup(const std::string& file, std::vector<Point>& points,
 // The mesh of a validated soup: `polygon_soup_to_polygon_mesh()` for any mesh type, ...
 template <typename Point, typename PolygonMesh>
 void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::array<std::uint32_t, 4>>& faces,
-                     const std::vector<std::uint32_t>&, PolygonMesh& mesh) {
+                     std::vector<std::uint32_t>&, PolygonMesh& mesh) {
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, mesh);
 }
 
@@ -773,9 +773,10 @@ void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::ar
 // that met it first, a face's halfedge its side from corner 3 to corner 0, a vertex's halfedge its
 // incoming border halfedge on a border and otherwise the incoming side in the last face around it,
 // the border halfedges linked around each hole (one fan per vertex: the link is unique).
+// `opposite` is overwritten (with the mesh's halfedge of each side).
 template <typename Point>
 void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::array<std::uint32_t, 4>>& faces,
-                     const std::vector<std::uint32_t>& opposite, CGAL::Surface_mesh<Point>& mesh) {
+                     std::vector<std::uint32_t>& opposite, CGAL::Surface_mesh<Point>& mesh) {
   using SM = CGAL::Surface_mesh<Point>;
   using V = typename SM::Vertex_index;
   using H = typename SM::Halfedge_index;
@@ -788,10 +789,12 @@ void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::ar
     CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, mesh);
     return;
   }
-  std::vector<std::uint32_t> he(ns);  // the mesh's halfedge of each side
+  std::vector<bool> on_border(ns);
+  std::vector<std::uint32_t>& he = opposite;  // the mesh's halfedge of each side, in place
   std::size_t ne = 0;
   for (std::size_t h = 0; h < ns; ++h) {
     const std::uint32_t o = opposite[h];
+    on_border[h] = o == border;
     he[h] = o != border && o < h ? he[o] ^ 1u : static_cast<std::uint32_t>(2 * ne++);
   }
   // What add_vertex(), add_edge() and add_face() would append one at a time: default elements.
@@ -807,7 +810,7 @@ void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::ar
       mesh.set_face(hh, F(static_cast<size_type>(f)));
       mesh.set_next(hh, H(static_cast<size_type>(he[4 * f + ((i + 1) & 3)])));
       vertex_halfedge[q[(i + 1) & 3]] = he[h];
-      if (opposite[h] == border) {
+      if (on_border[h]) {
         const H b(static_cast<size_type>(he[h] ^ 1u));  // q[i+1] -> q[i]
         mesh.set_target(b, V(static_cast<size_type>(q[i])));
         border_out[q[(i + 1) & 3]] = he[h] ^ 1u;
@@ -816,7 +819,7 @@ void build_quad_mesh(const std::vector<Point>& points, const std::vector<std::ar
     mesh.set_halfedge(F(static_cast<size_type>(f)), H(static_cast<size_type>(he[4 * f + 3])));
   }
   for (std::size_t h = 0; h < ns; ++h) {
-    if (opposite[h] != border) continue;
+    if (!on_border[h]) continue;
     const std::uint32_t v = faces[h >> 2][h & 3];  // the target of the border halfedge
     mesh.set_next(H(static_cast<size_type>(he[h] ^ 1u)), H(static_cast<size_type>(border_out[v])));
     vertex_halfedge[v] = he[h] ^ 1u;
