@@ -24,7 +24,7 @@ option(QMP_BUILD_FUZZERS "Build the libFuzzer target test/fuzz (clang only)" OFF
 if(QMP_SANITIZE)
   add_compile_options(-fsanitize=${QMP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${QMP_SANITIZE})
-  add_compile_definitions(QMP_SANITIZED=1)  # the tests run fewer random cases
+  add_compile_definitions(QMP_SANITIZED=1)  # the tests run fewer random cases, and no address-space limit
 endif()
 
 # Warnings of qmp's own targets (not of users' code: the library is header-only).

@@ -432,7 +432,7 @@ TEST(Cli, ExitStatusesAreTheDocumentedOnes) {
   EXPECT_EQ(run_qmp("partition " + off + " --frobnicate").status, 2);
   EXPECT_EQ(run_qmp("partition " + off + " -o " + (d / "no" / "dir.ply").string()).status, 4);
 
-#ifndef __SANITIZE_ADDRESS__  // sanitizers reserve far more address space than this
+#ifndef QMP_SANITIZED  // AddressSanitizer reserves far more address space than this limit
   // 5: out of memory, under a 60 MB address-space limit
   if (!shared_meshes().empty()) {
     const std::string command = "ulimit -v 60000; " + std::string(QMP_CLI) + " partition " +
