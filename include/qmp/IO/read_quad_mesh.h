@@ -92,7 +92,9 @@ inline void split_tokens(const std::string& line, std::vector<Token>& result) {
 // are `tokens`. A '\0' follows the buffered text, so that strtod stops there at the latest.
 class Text_lines {
  public:
-  explicit Text_lines(std::FILE* file) : file_(file), buffer_(std::size_t(1) << 22) {}
+  // The buffer starts small and doubles while a block of a megabyte does not fit (refill): a small
+  // file costs no megabytes of zeroed memory (the fuzzer reads thousands of them a second).
+  explicit Text_lines(std::FILE* file) : file_(file), buffer_(std::size_t(1) << 16) {}
   /// The next line with at least one token, false at the end of the file.
   bool next_with_tokens() {
     while (next()) {
@@ -568,7 +570,7 @@ inline bool all_digits(const Token& t) {
 class Binary_blocks {
  public:
   Binary_blocks(std::FILE* file, unsigned long long bytes)
-      : file_(file), bytes_(bytes), buffer_(std::size_t(1) << 22) {}
+      : file_(file), bytes_(bytes), buffer_(static_cast<std::size_t>(std::min(bytes, 1ull << 22)) + 1) {}
   bool want(std::size_t n) {
     if (filled_ - position_ >= n) return true;
     if (n > bytes_) return false;  // more than the file holds: no buffer of that size
