@@ -1,5 +1,7 @@
 #include "tables.h"
 
+#include <html_escape.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -444,33 +446,6 @@ void write_output(std::ostream& out, const Json& doc, Options o) {
     write_md(out, meshes, o);
 }
 
-namespace {
-
-std::string escape_html(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 void write_html_index(const std::string& dir, const Json& doc) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -485,31 +460,32 @@ void write_html_index(const std::string& dir, const Json& doc) {
            "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}td:first-child,th:first-child{text-align:"
            "left}tr:nth-child(even){background:#f4f4f4}.error{color:#b00;text-align:left}</style></head><body>\n"
            "<h1>qmp_bench</h1>\n<p><code>"
-        << escape_html(doc.value("command", std::string()))
+        << qmp_common::html_escape(doc.value("command", std::string()))
         << "</code></p>\n<p>Each page opens offline; its stage switch shows the methods. P = patches, T = "
            "T-junctions, G_W = sum of the path costs F(W), cov = feature coverage, ms = time of the method.</p>\n"
            "<table>\n<tr><th rowspan=\"2\">mesh</th><th rowspan=\"2\">quads</th><th rowspan=\"2\">EV</th>";
-    for (const std::string& m : methods) out << "<th colspan=\"5\">" << escape_html(m) << "</th>";
+    for (const std::string& m : methods) out << "<th colspan=\"5\">" << qmp_common::html_escape(m) << "</th>";
     out << "</tr>\n<tr>";
     for (std::size_t i = 0; i < methods.size(); ++i) out << "<th>P</th><th>T</th><th>G_W</th><th>cov</th><th>ms</th>";
     out << "</tr>\n";
     for (const Json& m : doc["meshes"]) {
-      const std::string name = escape_html(m.value("mesh", std::string("?")));
+      const std::string name = qmp_common::html_escape(m.value("mesh", std::string("?")));
       out << "<tr><td>";
       if (m.contains("html"))
-        out << "<a href=\"" << escape_html(m["html"].get<std::string>()) << "\">" << name << "</a>";
+        out << "<a href=\"" << qmp_common::html_escape(m["html"].get<std::string>()) << "\">" << name << "</a>";
       else
         out << name;
       out << "</td><td>" << fmt(at(m, {"faces"})) << "</td><td>" << fmt(at(m, {"extraordinary_vertices"})) << "</td>";
       if (m.contains("error") && !m.contains("methods")) {
         out << "<td class=\"error\" colspan=\"" << 5 * methods.size() << "\">"
-            << escape_html(m["error"].get<std::string>()) << "</td></tr>\n";
+            << qmp_common::html_escape(m["error"].get<std::string>()) << "</td></tr>\n";
         continue;
       }
       for (const std::string& method : methods) {
         const Json& r = at(m, {"methods", method.c_str()});
         if (r.contains("error")) {
-          out << "<td class=\"error\" colspan=\"5\">" << escape_html(r["error"].get<std::string>()) << "</td>";
+          out << "<td class=\"error\" colspan=\"5\">" << qmp_common::html_escape(r["error"].get<std::string>())
+              << "</td>";
           continue;
         }
         out << "<td>" << fmt(at(r, {"patches"})) << "</td><td>" << fmt(at(r, {"t_junctions"})) << "</td><td>"
@@ -517,7 +493,8 @@ void write_html_index(const std::string& dir, const Json& doc) {
             << ms(at(r, {"ms"})) << "</td>";
       }
       if (m.contains("html_error"))
-        out << "<td class=\"error\">no page: " << escape_html(m["html_error"].get<std::string>()) << "</td>";
+        out << "<td class=\"error\">no page: " << qmp_common::html_escape(m["html_error"].get<std::string>())
+            << "</td>";
       out << "</tr>\n";
     }
     out << "</table>\n</body></html>\n";

@@ -4,6 +4,8 @@
 // buffers of one merged BufferGeometry per layer.
 #include "html_view.h"
 
+#include <html_escape.h>
+
 #include <qmp/IO/read_quad_mesh.h>
 
 #include <algorithm>
@@ -282,29 +284,6 @@ void add_stages(Json& data, const Mesh_arrays& a, const Json& report) {
   data["geometries"] = std::move(geometries);
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 void replace_once(std::string& text, const std::string& marker, const std::string& by) {
   const std::size_t at = text.find(marker);
   if (at == std::string::npos) throw std::logic_error("viewer template without " + marker);
@@ -317,7 +296,7 @@ void write_page(std::ostream& out, const Json& data) {
   std::string json = data.dump();
   for (std::size_t at = 0; (at = json.find("</", at)) != std::string::npos; at += 3) json.replace(at, 2, "<\\/");
   std::string page = asset(viewer_assets::viewer_template, viewer_assets::viewer_template_size);
-  replace_once(page, "@@TITLE@@", html_escape(data.value("title", std::string("qmp"))));
+  replace_once(page, "@@TITLE@@", qmp_common::html_escape(data.value("title", std::string("qmp"))));
   // The scripts are put in by position, so that no marker inside them is ever replaced.
   using namespace viewer_assets;
   const std::string markers[] = {"@@THREE_JS@@", "@@ORBIT_CONTROLS_JS@@", "@@LINES_JS@@", "@@DATA@@"};
