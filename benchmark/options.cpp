@@ -40,6 +40,11 @@ options:
                       stage of it: mcg, sc, pf, fc), and DIR/index.html, which links them with their
                       numbers; with --from-json, only the index of the merged results (the pages of
                       the runs, e.g. of the shards, written with the same DIR)
+  --sweep             also run fc over a grid of its feature-curve and removal parameters (feature
+                      length 0.025 to 0.4 of the diagonal with and without tagging, the paper's tau
+                      8 and 15 edges, removal without smoothness or with P = 15 and 45 degrees) and
+                      report per mesh and setting: patches, T-junctions, coverage, the chain bound
+                      and the fitted deviation; with --format csv, the CSV holds these rows
   --no-fit            skip the B-spline fitting deviation (it is measured when the fitting module is built)
   --fit-samples K     samples per quad along u and v for the deviation (default 8)
   --alpha A, --epsilon E  path cost F = -C + A D (defaults 0.4, 1.0)
@@ -162,6 +167,52 @@ bool parse_option(int argc, char** argv, int& i, Options& o) {
 
 }  // namespace
 
+const std::vector<Fc_setting>& sweep_settings() {
+  static const std::vector<Fc_setting> settings = [] {
+    std::vector<Fc_setting> v;
+    Fc_setting d;
+    d.label = "default";
+    v.push_back(d);
+    for (double length : {0.025, 0.05, 0.1, 0.2, 0.4})
+      for (bool tagging : {true, false}) {
+        if (length == 0.1 && tagging) continue;  // the default
+        Fc_setting s;
+        s.feature_length = length;
+        s.tagging = tagging;
+        std::ostringstream label;
+        label << "length " << length << (tagging ? "" : " no-tagging");
+        s.label = label.str();
+        v.push_back(s);
+      }
+    for (std::size_t tau : {8, 15})
+      for (bool tagging : {true, false}) {
+        Fc_setting s;
+        s.count_edges = true;
+        s.tau = tau;
+        s.tagging = tagging;
+        s.label = "tau " + std::to_string(tau) + (tagging ? "" : " no-tagging");
+        v.push_back(s);
+      }
+    for (double angle : {15., 45.}) {
+      Fc_setting s;
+      s.smooth_angle_degrees = angle;
+      s.label = "P " + std::to_string(static_cast<int>(angle));
+      v.push_back(s);
+    }
+    Fc_setting rough;
+    rough.smoothness = false;
+    rough.label = "no-smoothness";
+    v.push_back(rough);
+    Fc_setting paper;
+    paper.count_edges = true;
+    paper.smoothness = false;
+    paper.label = "tau 15 no-smoothness";
+    v.push_back(paper);
+    return v;
+  }();
+  return settings;
+}
+
 const std::vector<std::string>& method_names() {
   static const std::vector<std::string> names{"mcg", "sc", "pf", "fc"};
   return names;
@@ -188,7 +239,9 @@ Options parse_options(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (parse_option(argc, argv, i, o)) continue;
-    if (a == "--no-fit") {
+    if (a == "--sweep") {
+      o.sweep = true;
+    } else if (a == "--no-fit") {
       o.fit = false;
     } else if (a == "--no-fork") {
       o.fork = false;

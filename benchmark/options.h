@@ -9,6 +9,23 @@
 
 namespace qmp_bench {
 
+/// One setting of the feature-curve and removal parameters of method fc, for --sweep.
+struct Fc_setting {
+  std::string label;
+  double feature_length = 0.1;     ///< fraction of the bounding-box diagonal
+  double tagging_distance = 0.02;  ///< fraction of the bounding-box diagonal
+  bool count_edges = false;        ///< the paper's reading: tau edges, one quad of tagging
+  std::size_t tau = 15;
+  bool tagging = true;
+  bool smoothness = true;
+  double smooth_angle_degrees = 25;
+};
+
+/// The settings --sweep runs: feature lengths 0.025 to 0.4 of the diagonal with and without
+/// tagging, the paper's edge counts (tau 8 and 15), and the removal without the smoothness
+/// criterion or with another angle P. The library's defaults are the setting labelled "default".
+const std::vector<Fc_setting>& sweep_settings();
+
 struct Options {
   std::vector<std::string> suites;
   std::vector<std::string> methods{"mcg", "sc", "pf", "fc"};
@@ -29,6 +46,7 @@ struct Options {
   std::string refined_dir;
   std::string html_dir;                ///< one viewer page per mesh and an index page (index.html) in this folder
   std::vector<std::string> from_json;  ///< render (and merge) previous --format json outputs instead of running
+  bool sweep = false;                  ///< also run fc over `sweep_settings()`
   std::string command_line;
 };
 

@@ -26,6 +26,8 @@
 #include <html_view.h>
 #endif
 
+#include <boost/math/constants/constants.hpp>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/Surface_mesh.h>
@@ -339,17 +341,27 @@ Json view_stage_json(const Graph& mg, const std::string& name, const Json& resul
           {"face_patch", labels}};
 }
 
+// Runs method `name`; fc with the feature-curve and removal parameters of `setting`, and with the
+// removal variant without the smoothness criterion (for N_t2/N_s2) if `variant`.
 Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, const std::string& rep, bool view,
-                          const Progress& progress, const std::function<void(const Graph&)>& after_mcg_trace) {
+                          const Progress& progress, const std::function<void(const Graph&)>& after_mcg_trace,
+                          const Fc_setting& setting = Fc_setting(), bool variant = true) {
   Method_outcome out;
   const bool fc = name == "fc";
   const auto np = qmp::parameters::method(method_of(name))
                       .alpha(o.cost.alpha)
                       .epsilon(o.cost.epsilon)
                       .rho(o.rho)
+                      .count_edges(setting.count_edges)
+                      .tau(setting.tau)
+                      .feature_length(setting.feature_length)
+                      .tagging_distance(setting.tagging_distance)
+                      .tagging(setting.tagging)
+                      .smoothness(setting.smoothness)
+                      .smooth_angle(setting.smooth_angle_degrees * boost::math::constants::pi<double>() / 180)
                       .remove_flat_paths(fc);
   qmp::Partition_recorder recorder(np);
-  recorder.removal_variant(fc);
+  recorder.removal_variant(fc && variant);
   Bench_visitor visitor{{}, recorder, [&](qmp::Partition_stage s, const Graph& g) {
                           if (name == "mcg" && s == qmp::Partition_stage::trace) after_mcg_trace(g);
                         }};
@@ -482,7 +494,7 @@ Json continuity_json(const qmp::bspline::Continuity_report& c) {
 // one (`fit_watertight`: shared boundary curves, tangent continuity across smooth boundaries), each
 // with its deviation from the mesh and the gaps and normal jumps across the patch boundaries
 // (`measure_continuity`, on the same boundary chains for both).
-Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o) {
+Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o, bool watertight = true) {
   Json out;
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&lab](Mesh::Face_index f) { return lab[static_cast<std::size_t>(f)]; });
@@ -509,6 +521,7 @@ Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o) 
   } catch (const std::exception& e) {
     out["error"] = e.what();
   }
+  if (!watertight) return out;
   try {
     const double t0 = now_ms();
     const qmp::bspline::Watertight_model model = qmp::bspline::fit_watertight(mesh, face_patch);
@@ -536,6 +549,42 @@ void fit_methods(const Mesh& mesh, const Case_runs& cr, const Options& o, Json& 
 #else
   (void)mesh, (void)cr, (void)o, (void)methods, (void)progress;
 #endif
+}
+
+// --sweep: fc over every setting of `sweep_settings()`, each with its counts, coverage and (with
+// the fitting module) the deviation of the paper's fitting.
+Json run_sweep(const Mesh& mesh, const Options& o, const Progress& progress) {
+  Graph mg(mesh);
+  Json rows = Json::array();
+  for (const Fc_setting& s : sweep_settings()) {
+    Json row = {{"setting", s.label},
+                {"lengths", s.count_edges ? "edges" : "diagonal"},
+                {"tagging", s.tagging},
+                {"smoothness", s.smoothness}};
+    if (s.count_edges)
+      row["tau"] = s.tau;
+    else
+      row["feature_length"] = s.feature_length;
+    if (s.smoothness) row["smooth_angle_degrees"] = s.smooth_angle_degrees;
+    try {
+      progress("sweep: " + s.label);
+      Method_outcome m = run_method(
+          mg, "fc", o, " (sweep: " + s.label + ")", false, progress, [](const Graph&) {}, s, false);
+      for (const char* key : {"patches", "t_junctions", "feature_coverage", "cost", "valid"}) row[key] = m.result[key];
+      row["feature_curves"] = mg.feature_curve_records().size();
+      row["ms"] = m.run.ms;
+#ifdef QMP_WITH_BSPLINE
+      if (o.fit && m.result["valid"].get<bool>()) {
+        progress("sweep: " + s.label + ": fitting");
+        row["deviation"] = deviation(mesh, m.labels, o, false);
+      }
+#endif
+    } catch (const std::exception& e) {
+      row["error"] = e.what();
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 // --html-dir: the viewer's page of the case, every method run a stage of it; the page's file name
@@ -630,6 +679,7 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
   write_view_page(c, mesh, cr, o, j, progress);
   fit_methods(mesh, cr, o, methods, progress);
   j["methods"] = methods;
+  if (o.sweep) j["sweep"] = run_sweep(mesh, o, progress);
   j["paper"] = paper_values(j);
   j["pipeline_peak_rss_mb"] = pipeline_peak;
   j["peak_rss_mb"] = std::max(peak_before_pipeline, peak_rss.peak());  // reading and fitting included

@@ -388,11 +388,29 @@ TEST(Cli, WritesTheFormatTheExtensionNames) {
 TEST(Cli, OptionsThatDoNothingAndAnglesOutOfRangeAreRefused) {
   const auto d = bracket_folder("options");
   const std::string off = (d / "bracket.off").string();
-  for (const char* args :
-       {"--method mcg --tau 4", "--method pf --no-tagging", "--method sc --remove-flat", "--method pf --no-remove-flat",
-        "--method mcg --eta 1", "--method sc --smooth-angle 30", "--method pf --no-smoothness",
-        "--no-remove-flat --smooth-angle 30", "--no-remove-flat --eta 1", "--no-smoothness --smooth-angle 30",
-        "--smooth-angle -25", "--smooth-angle 200", "--rho 100", "--rho -1", "--epsilon 4"}) {
+  for (const char* args : {"--method mcg --tau 4",
+                           "--method pf --no-tagging",
+                           "--method sc --remove-flat",
+                           "--method pf --no-remove-flat",
+                           "--method mcg --eta 1",
+                           "--method sc --smooth-angle 30",
+                           "--method pf --no-smoothness",
+                           "--no-remove-flat --smooth-angle 30",
+                           "--no-remove-flat --eta 1",
+                           "--no-smoothness --smooth-angle 30",
+                           "--smooth-angle -25",
+                           "--smooth-angle 200",
+                           "--rho 100",
+                           "--rho -1",
+                           "--epsilon 4",
+                           "--method mcg --feature-length 0.1",
+                           "--method sc --tagging-distance 0.1",
+                           "--tau 8 --feature-length 0.1",
+                           "--tau 8 --tagging-distance 0.05",
+                           "--no-tagging --tagging-distance 0.05",
+                           "--feature-length 2",
+                           "--feature-length -0.1",
+                           "--tagging-distance x"}) {
     const Cli_run r = run_qmp("partition " + off + " --quiet " + std::string(args));
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << "one line and the hint: " << r.err;

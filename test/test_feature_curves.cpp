@@ -247,3 +247,130 @@ TEST(FeatureCurves, OneCallFunction) {
   EXPECT_GT(fc.patches, 0u);
   EXPECT_GT(mcg.patches, 0u);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Resolution independence: a mesh and its midpoint refinement give the same layout.
+
+namespace {
+
+// `base` with every quad split into four (new vertices at the edge midpoints and the face
+// centroids), with the face of `base` that every new face lies in: the four children of face f are
+// faces 4f to 4f + 3.
+Mesh midpoint_refinement(const Mesh& base, std::vector<std::size_t>& parent) {
+  Mesh fine;
+  std::vector<Mesh::Vertex_index> corner, middle(num_edges(base)), centre;
+  for (auto v : vertices(base)) corner.push_back(fine.add_vertex(base.point(v)));
+  for (auto e : edges(base)) {
+    const auto h = halfedge(e, base);
+    middle[e.idx()] = fine.add_vertex(CGAL::midpoint(base.point(source(h, base)), base.point(target(h, base))));
+  }
+  parent.clear();
+  for (auto f : faces(base)) {
+    std::vector<Mesh::Halfedge_index> sides;
+    for (auto h : CGAL::halfedges_around_face(halfedge(f, base), base)) sides.push_back(h);
+    const auto p = [&](int k) { return base.point(target(sides[k], base)); };
+    const auto c = fine.add_vertex(CGAL::centroid(p(0), p(1), p(2), p(3)));
+    for (int k = 0; k < 4; ++k) {
+      const auto in = sides[k], out = sides[(k + 1) % 4];  // in ends at the corner, out starts there
+      fine.add_face(middle[edge(in, base).idx()], corner[target(in, base).idx()], middle[edge(out, base).idx()], c);
+      parent.push_back(f.idx());
+    }
+  }
+  return fine;
+}
+
+struct Layout {
+  std::size_t patches = 0, t_junctions = 0;
+  std::vector<int> face_patch;
+};
+
+template <typename NamedParameters>
+Layout partition_layout_of(const Mesh& m, const NamedParameters& np) {
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  const qmp::Partition_statistics s = qmp::run_partition_stages(mg, np);
+  Layout l{s.patches, s.t_junctions, {}};
+  mg.patch_labels(l.face_patch);
+  EXPECT_TRUE(is_valid(mg, m));
+  return l;
+}
+
+// Whether the refined layout is the coarse one: the same counts, and the children of every coarse
+// face in one patch, the patches in one-to-one correspondence.
+::testing::AssertionResult same_layout(const Layout& coarse, const Layout& fine,
+                                       const std::vector<std::size_t>& parent) {
+  if (coarse.patches != fine.patches || coarse.t_junctions != fine.t_junctions)
+    return ::testing::AssertionFailure() << coarse.patches << " patches and " << coarse.t_junctions
+                                         << " T-junctions, refined " << fine.patches << " and " << fine.t_junctions;
+  std::map<int, int> fine_of, coarse_of;
+  for (std::size_t f = 0; f < fine.face_patch.size(); ++f) {
+    const int c = coarse.face_patch[parent[f]], p = fine.face_patch[f];
+    if (fine_of.emplace(c, p).first->second != p || coarse_of.emplace(p, c).first->second != c)
+      return ::testing::AssertionFailure()
+             << "refined face " << f << " (of coarse face " << parent[f] << ") is not in the patch of its coarse face";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+std::vector<std::pair<std::string, Mesh>> resolution_meshes() {
+  std::vector<std::pair<std::string, Mesh>> meshes(2);
+  meshes[0].first = "bracket";
+  qmp::make_bracket(meshes[0].second);
+  meshes[1].first = "square torus";
+  meshes[1].second = square_torus(24, 3);
+  return meshes;
+}
+
+}  // namespace
+
+TEST(ResolutionIndependence, EveryMethodGivesTheSameLayoutOnTheRefinedMesh) {
+  for (const auto& [name, m] : resolution_meshes()) {
+    std::vector<std::size_t> parent;
+    const Mesh fine = midpoint_refinement(m, parent);
+    for (qmp::Method method : {qmp::Method::mcg, qmp::Method::sc, qmp::Method::pf, qmp::Method::fc}) {
+      const auto np = qmp::parameters::method(method).remove_flat_paths(method == qmp::Method::fc);
+      EXPECT_TRUE(same_layout(partition_layout_of(m, np), partition_layout_of(fine, np), parent))
+          << name << ", method " << qmp::to_string(method);
+    }
+  }
+}
+
+TEST(ResolutionIndependence, CountingEdgesAsThePaperDoesDependsOnTheResolution) {
+  // The bracket's feature curves have 4 to 16 edges: with tau = 10 the refinement, which doubles
+  // them, keeps curves the coarse mesh drops.
+  Mesh m;
+  qmp::make_bracket(m);
+  std::vector<std::size_t> parent;
+  const Mesh fine = midpoint_refinement(m, parent);
+  const auto np = qmp::parameters::method(qmp::Method::fc).tau(10);
+  qmp::Motorcycle_graph<Mesh> coarse_mg(m), fine_mg(fine);
+  qmp::run_partition_stages(coarse_mg, np);
+  qmp::run_partition_stages(fine_mg, np);
+  EXPECT_LT(coarse_mg.feature_curve_records().size(), fine_mg.feature_curve_records().size());
+  // measured as lengths, the same curves at both resolutions
+  const auto by_length = qmp::parameters::method(qmp::Method::fc);
+  qmp::run_partition_stages(coarse_mg, by_length);
+  qmp::run_partition_stages(fine_mg, by_length);
+  EXPECT_EQ(coarse_mg.feature_curve_records().size(), fine_mg.feature_curve_records().size());
+}
+
+TEST(ResolutionIndependence, SharedMeshesKeepTheirLayoutWhenRefined) {
+  if (shared_meshes().empty()) GTEST_SKIP() << "../shared/meshes is not there";
+  // Refinement keeps every quad's corners but not the normals of non-planar quads: the four
+  // children of a bent quad tilt apart, so edges near the sharpness threshold rho can change
+  // sides. Exact on these meshes; within 10% of the patches on every paper and CAD mesh below
+  // (counting edges, as the paper does, gives 24% more on rockerarm and 33% on casting).
+  const std::set<std::string> exact{"cad/joint.obj", "cad/part_qf.obj"};
+  for (const char* f :
+       {"paper/fandisk.off", "paper/drillhole.off", "paper/rockerarm.obj", "paper/botijo.obj", "cad/joint.obj",
+        "cad/part_qf.obj", "cad/rotor_qf.obj", "cad/spool_qf.obj", "cad/anchor_qf.obj"}) {
+    Mesh m;
+    qmp::IO::read_quad_mesh((shared_meshes() / f).string(), m);
+    std::vector<std::size_t> parent;
+    const Mesh fine = midpoint_refinement(m, parent);
+    const auto np = qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true);
+    const Layout coarse = partition_layout_of(m, np), refined = partition_layout_of(fine, np);
+    if (exact.count(f)) EXPECT_TRUE(same_layout(coarse, refined, parent)) << f;
+    EXPECT_LE(std::abs(double(refined.patches) - double(coarse.patches)), 0.1 * coarse.patches)
+        << f << ": " << coarse.patches << " patches, refined " << refined.patches;
+  }
+}

@@ -38,6 +38,7 @@
 #include <qmp/speed_control.h>
 #include <qmp/validate_quad_mesh.h>
 
+#include <CGAL/Bbox_3.h>
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
@@ -183,8 +184,13 @@ class Motorcycle_graph {
   ///
   /// \cgalNamedParamsBegin
   ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians), default 0.4
-  ///   \cgalParamNEnd \cgalParamNBegin{tau} curves of fewer edges are discarded, `std::size_t`, default 15
-  ///   \cgalParamNEnd \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true`
+  ///   \cgalParamNEnd \cgalParamNBegin{feature_length} curves shorter than this fraction of the bounding-box
+  ///   diagonal are discarded, `double` in [0, 1], default 0.1 \cgalParamNEnd
+  ///   \cgalParamNBegin{tagging_distance} tagging looks this fraction of the diagonal beside a curve, `double`
+  ///   in [0, 1], default 0.02 \cgalParamNEnd
+  ///   \cgalParamNBegin{tau} the paper's reading instead, in edges: curves of fewer edges are discarded and tagging
+  ///   looks one quad beside a curve, `std::size_t`; excludes `feature_length` and `tagging_distance` \cgalParamNEnd
+  ///   \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true`
   ///   \cgalParamNEnd
   /// \cgalNamedParamsEnd
   template <typename NamedParameters = parameters::Default_named_parameters>
@@ -192,8 +198,8 @@ class Motorcycle_graph {
     const internal::Feature_curve_parameters options = internal::Feature_curve_parameters::from(np);
     std::vector<char> sharp(topology_.number_of_edges(), 0);
     for (int e = 0; e < topology_.number_of_edges(); ++e) sharp[e] = is_feature_edge(e, options.rho);
-    const std::vector<internal::Feature_curve_record> curves =
-        internal::extract_feature_curves(topology_, sharp, dihedral_angles(), options);
+    const std::vector<internal::Feature_curve_record> curves = internal::extract_feature_curves(
+        topology_, sharp, dihedral_angles(), edge_lengths(), bounding_box_diagonal(), options);
     internal::add_feature_curve_paths(topology_, state_, curves, pending_);
     std::vector<Feature_curve> result;
     for (const internal::Feature_curve_record& c : curves) {
@@ -469,6 +475,17 @@ class Motorcycle_graph {
   auto with_speed_policy(F&& f) {
     if (travel_time_.empty()) return f(Constant_speed());
     return f(internal::Time_table_speed{&travel_time_});
+  }
+
+  // The length of the diagonal of the points' bounding box: the model's scale, to which the
+  // feature-curve tests measure lengths.
+  double bounding_box_diagonal() const {
+    if (points_.empty()) return 0;
+    auto bbox = traits_.construct_bbox_3_object();
+    CGAL::Bbox_3 b = bbox(points_.front());
+    for (const Point_3& p : points_) b += bbox(p);
+    return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
+                     CGAL::square(b.zmax() - b.zmin()));
   }
 
   // Euclidean edge lengths, by edge index, computed once: every speed-controlled trace needs them.

@@ -7,12 +7,22 @@
 /// theta descending. The first edge of H is traced straight in both directions by the motorcycle
 /// rules restricted to H: a half stops at a border vertex, at an extraordinary vertex, at a vertex of
 /// a curve already kept (or of its own curve, which closes it or makes it touch itself), or where the
-/// straight next edge is not in H. The two halves form one curve; a curve of fewer than tau edges is
-/// discarded. With tagging (on by default), the edges of H parallel to a kept curve across one of
-/// its quads (the edge opposite a curve edge in a quad next to it) are dropped: they would make a
-/// second curve alongside, one quad away. The curve's edges and the tagged ones leave H; repeat
-/// until H is empty. (The edges of a quad that touch the curve at one vertex only are not tagged:
-/// they begin the curves that meet this one.)
+/// straight next edge is not in H. The two halves form one curve; a curve that is too short is
+/// discarded. With tagging (on by default), the edges of H that run parallel to a kept curve close
+/// beside it are dropped: they would make a second curve alongside. The curve's edges and the tagged
+/// ones leave H; repeat until H is empty.
+///
+/// Lengths. By default both tests measure lengths, as fractions of the bounding-box diagonal, so that
+/// a mesh and its refinements give the same curves: a curve is kept if it is at least
+/// `feature_length` long (default 0.1), and tagging looks across the quads beside a curve up to
+/// `tagging_distance` (default 0.02) away. There tagging drops only the *shoulders* of the curve:
+/// parallel sharp edges less than 3/4 as sharp as the curve edge they face, which a remesher leaves
+/// beside one crease. A parallel line about as sharp as the curve is a character line of its own
+/// (the other border of a fillet one quad wide, say) and is kept. The paper counts edges instead:
+/// with `tau(n)` a curve is kept if it has at least n edges (the paper uses 8 to 15 by resolution),
+/// and tagging drops every sharp edge opposite a curve edge in a quad next to it, as there. Counting
+/// edges makes the layout depend on the resolution: a mesh split into four quads per quad keeps the
+/// curves of half the length.
 ///
 /// Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
 /// Integration (`internal::add_feature_curve_paths()`, called by
@@ -30,7 +40,10 @@
 #include <CGAL/Named_function_parameters.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace qmp {
@@ -55,18 +68,47 @@ namespace internal {
 
 /// The parameters of feature curve extraction, read from named parameters.
 struct Feature_curve_parameters {
-  double rho = 0.4;      // flatness threshold: an edge is sharp if theta > rho (radians)
-  std::size_t tau = 15;  // shorter curves are discarded (the paper uses 8 to 15 by resolution)
-  bool tagging = true;   // drop the sharp edges running alongside a kept curve, one quad away
+  double rho = 0.4;  // flatness threshold: an edge is sharp if theta > rho (radians)
+  // Lengths, as fractions of the bounding-box diagonal (the default): curves shorter than
+  // `feature_length` are discarded; tagging looks up to `tagging_distance` beside a curve.
+  double feature_length = 0.1;
+  double tagging_distance = 0.02;
+  // The paper's reading, when `tau` is given: curves of fewer than tau edges are discarded, tagging
+  // looks one quad beside a curve. `count_edges` says which reading applies.
+  bool count_edges = false;
+  std::size_t tau = 15;
+  bool tagging = true;  // drop the sharp edges running alongside a kept curve
+  // Tagging by length drops a parallel sharp edge only if it is less sharp than this share of the
+  // curve edge it faces: a shoulder of the same crease, not a character line of its own.
+  static constexpr double shoulder_ratio = 0.75;
 
   template <typename NamedParameters>
   static Feature_curve_parameters from(const NamedParameters& np) {
     using CGAL::parameters::choose_parameter;
     using CGAL::parameters::get_parameter;
+    using CGAL::parameters::is_default_parameter;
     Feature_curve_parameters p;
     p.rho = choose_parameter(get_parameter(np, internal_np::rho), p.rho);
+    p.feature_length = choose_parameter(get_parameter(np, internal_np::feature_length), p.feature_length);
+    p.tagging_distance = choose_parameter(get_parameter(np, internal_np::tagging_distance), p.tagging_distance);
+    constexpr bool tau_given = !is_default_parameter<NamedParameters, internal_np::tau_t>::value;
+    constexpr bool count_given = !is_default_parameter<NamedParameters, internal_np::count_edges_t>::value;
+    constexpr bool lengths_given = !is_default_parameter<NamedParameters, internal_np::feature_length_t>::value ||
+                                   !is_default_parameter<NamedParameters, internal_np::tagging_distance_t>::value;
+    static_assert(count_given || !(tau_given && lengths_given),
+                  "qmp: tau (lengths in edges) excludes feature_length and tagging_distance (lengths relative to "
+                  "the model), unless count_edges says which reading applies");
+    p.count_edges = choose_parameter(get_parameter(np, internal_np::count_edges), tau_given);
     p.tau = choose_parameter(get_parameter(np, internal_np::tau), p.tau);
     p.tagging = choose_parameter(get_parameter(np, internal_np::tagging), p.tagging);
+    if (!(p.feature_length >= 0 && p.feature_length <= 1))
+      throw std::invalid_argument(
+          "qmp: feature_length must be in [0, 1] (a fraction of the bounding-box diagonal), not " +
+          std::to_string(p.feature_length));
+    if (!(p.tagging_distance >= 0 && p.tagging_distance <= 1))
+      throw std::invalid_argument(
+          "qmp: tagging_distance must be in [0, 1] (a fraction of the bounding-box diagonal), not " +
+          std::to_string(p.tagging_distance));
     return p;
   }
 };
@@ -79,10 +121,15 @@ struct Feature_curve_record {
   bool free_first = false, free_last = false;  // the end stopped only because H ended there
 };
 
-/// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it.
+/// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it;
+/// `length[e]` is its length and `diagonal` the model's bounding-box diagonal (unused when counting
+/// edges).
 inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topology& m, const std::vector<char>& sharp,
                                                                 const std::vector<double>& theta,
+                                                                const std::vector<double>& length, double diagonal,
                                                                 const Feature_curve_parameters& options) {
+  const double min_length = options.feature_length * diagonal;
+  const double tagging_reach = options.tagging_distance * diagonal;
   const int ne = m.number_of_edges();
   std::vector<char> in_h(sharp.begin(), sharp.end());
   std::vector<int> order;
@@ -142,12 +189,35 @@ inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topol
       curve_halfedges.push_back(g);
       in_h[g >> 1] = 0;
     }
-    if (curve_halfedges.size() < options.tau) continue;
+    if (options.count_edges) {
+      if (curve_halfedges.size() < options.tau) continue;
+    } else {
+      double curve_length = 0;
+      for (int g : curve_halfedges) curve_length += length[g >> 1];
+      if (curve_length < min_length) continue;
+    }
     for (int v : c.vertices) on_kept[v] = 1;
-    if (options.tagging)
+    if (options.tagging && options.count_edges) {
       for (int g : curve_halfedges)
         for (int side : {g, g ^ 1})
           if (m.face[side] != Quad_topology::null) in_h[m.next[m.next[side]] >> 1] = 0;
+    } else if (options.tagging) {
+      // Across the strip of quads on each side of every curve edge, up to the reach: the edge
+      // opposite in each quad is parallel to the curve, the rungs between them measure the distance.
+      for (int g : curve_halfedges)
+        for (int side : {g, g ^ 1}) {
+          double distance = 0;
+          for (int s = side; m.face[s] != Quad_topology::null;) {
+            distance += length[m.next[s] >> 1];
+            if (distance > tagging_reach) break;
+            const int parallel = m.next[m.next[s]];
+            if (theta[parallel >> 1] < Feature_curve_parameters::shoulder_ratio * theta[g >> 1])
+              in_h[parallel >> 1] = 0;
+            s = parallel ^ 1;
+            if (s == side || s == g || s == (g ^ 1)) break;  // a strip closed on itself
+          }
+        }
+    }
     c.free_first = free_first;
     c.free_last = free_last;
     const bool ev_first = m.is_extraordinary(c.vertices.front()), ev_last = m.is_extraordinary(c.vertices.back());

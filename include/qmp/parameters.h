@@ -38,6 +38,9 @@ enum speed_map_t { speed_map };
 enum flip_search_t { flip_search };
 enum rho_t { rho };
 enum tau_t { tau };
+enum feature_length_t { feature_length };
+enum tagging_distance_t { tagging_distance };
+enum count_edges_t { count_edges };
 enum tagging_t { tagging };
 enum remove_flat_paths_t { remove_flat_paths };
 enum eta_t { eta };
@@ -68,6 +71,9 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::flip_search_t, flip_search)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::rho_t, rho)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::tau_t, tau)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::feature_length_t, feature_length)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::tagging_distance_t, tagging_distance)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::count_edges_t, count_edges)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::tagging_t, tagging)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::remove_flat_paths_t, remove_flat_paths)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::eta_t, eta)
@@ -117,8 +123,20 @@ QMP_FREE_NAMED_PARAMETER(speed_map_t, speed_map)
 QMP_FREE_NAMED_PARAMETER(flip_search_t, flip_search)
 /// Feature curves: an edge is sharp if theta > rho (default 0.4 rad).
 QMP_FREE_NAMED_PARAMETER(rho_t, rho)
-/// Feature curves shorter than tau edges are discarded (default 15).
+/// Feature curves shorter than `feature_length` times the bounding-box diagonal are discarded
+/// (default 0.1).
+QMP_FREE_NAMED_PARAMETER(feature_length_t, feature_length)
+/// Tagging looks up to `tagging_distance` times the bounding-box diagonal beside a feature curve
+/// (default 0.02).
+QMP_FREE_NAMED_PARAMETER(tagging_distance_t, tagging_distance)
+/// The paper's reading of the feature-curve tests, in edges: curves of fewer than tau edges are
+/// discarded, and tagging looks one quad beside a curve. Excludes `feature_length` and
+/// `tagging_distance`. Without it, lengths are measured (see feature_curves.h).
 QMP_FREE_NAMED_PARAMETER(tau_t, tau)
+/// Which reading of the feature-curve tests applies: `true` counts edges (`tau`, one quad of
+/// tagging), `false` measures lengths (`feature_length`, `tagging_distance`). Default: `true` if
+/// `tau` is given. For callers that pass every parameter and choose at run time.
+QMP_FREE_NAMED_PARAMETER(count_edges_t, count_edges)
 /// Feature curves: drop the sharp edges alongside a kept curve (default true).
 QMP_FREE_NAMED_PARAMETER(tagging_t, tagging)
 /// Run flat path removal after `Method::fc` (default false).

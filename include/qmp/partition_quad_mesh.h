@@ -167,7 +167,13 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
 ///   \cgalParamNBegin{random_seed} `unsigned`, the seed of the random search, default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{number_of_iterations} `std::size_t`, the most flips applied, default unbounded \cgalParamNEnd
 ///   \cgalParamNBegin{rho} `double` (radians), feature edges have theta > rho, default 0.4 \cgalParamNEnd
-///   \cgalParamNBegin{tau} `std::size_t`, feature curves of fewer edges are discarded, default 15 \cgalParamNEnd
+///   \cgalParamNBegin{feature_length} `double` in [0, 1], feature curves shorter than this fraction of the
+///     bounding-box diagonal are discarded, default 0.1 \cgalParamNEnd
+///   \cgalParamNBegin{tagging_distance} `double` in [0, 1], tagging looks this fraction of the diagonal
+///     beside a feature curve, default 0.02 \cgalParamNEnd
+///   \cgalParamNBegin{tau} `std::size_t`, the paper's reading instead, in edges: feature curves of fewer
+///     edges are discarded, tagging looks one quad beside a curve (feature_curves.h) \cgalParamNEnd
+///   \cgalParamNBegin{count_edges} `bool`, which reading applies, default `true` if `tau` is given \cgalParamNEnd
 ///   \cgalParamNBegin{tagging} `bool`, drop the sharp edges alongside a kept feature curve, default `true`
 ///   \cgalParamNEnd \cgalParamNBegin{remove_flat_paths} `bool`, flat path removal after `Method::fc`, default `false`
 ///   \cgalParamNEnd \cgalParamNBegin{eta} `double`, removal removes paths with F(W) > eta, default 0 \cgalParamNEnd

@@ -15,6 +15,7 @@
 
 #include <boost/math/constants/constants.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <stdexcept>
@@ -76,11 +77,13 @@ struct Partition_options {
   double rho = 0.4;                   // feature edges (curves and coverage): theta > rho
   qmp::Flip_search search = qmp::Flip_search::greedy;
   unsigned seed = 0;
-  std::size_t tau = 15;     // fc: feature curves of fewer edges are dropped
-  bool tagging = true;      // fc
-  bool remove_flat = true;  // fc: flat path removal
-  double eta = 0;           // removal: paths with F > eta
-  bool smoothness = true;   // removal: the boundary smoothness criterion
+  double feature_length = 0.1;     // fc: feature curves shorter than this share of the diagonal are dropped
+  double tagging_distance = 0.02;  // fc: tagging looks this share of the diagonal beside a curve
+  std::size_t tau = 15;            // fc with --tau: the paper's reading, in edges
+  bool tagging = true;             // fc
+  bool remove_flat = true;         // fc: flat path removal
+  double eta = 0;                  // removal: paths with F > eta
+  bool smoothness = true;          // removal: the boundary smoothness criterion
   double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
   bool stages = false;             // also run the methods before this one (mcg, sc, pf), for the report
   std::vector<std::string> given;  // the options given on the command line, for check()
@@ -90,6 +93,10 @@ struct Partition_options {
   void check() const;
 
   qmp::Method method_enum() const;
+
+  /// Whether the feature-curve tests count edges (`--tau`, the paper's reading) rather than measure
+  /// lengths relative to the model.
+  bool counts_edges() const { return std::find(given.begin(), given.end(), "--tau") != given.end(); }
 };
 
 /// Calls `f` with the named parameters of `options` for `method`.
@@ -99,7 +106,10 @@ decltype(auto) with_named_parameters(const Partition_options& o, qmp::Method met
                .alpha(o.alpha)
                .epsilon(o.epsilon)
                .rho(o.rho)
+               .count_edges(o.counts_edges())
                .tau(o.tau)
+               .feature_length(o.feature_length)
+               .tagging_distance(o.tagging_distance)
                .tagging(o.tagging)
                .remove_flat_paths(o.remove_flat)
                .eta(o.eta)

@@ -256,7 +256,13 @@ const char* const partition_options_help =
     "                         the feature curves of fc and the reported feature coverage (default 0.4)\n"
     "    --search greedy|random  path flipping search (default greedy)\n"
     "    --seed N             seed of the random search (default 0)\n"
-    "    --tau T              fc: feature curves shorter than T edges are discarded (default 15)\n"
+    "    --feature-length L   fc: feature curves shorter than L times the bounding-box diagonal are\n"
+    "                         discarded, L in [0, 1] (default 0.1)\n"
+    "    --tagging-distance D fc: tagging drops the sharp edges less than D times the diagonal beside\n"
+    "                         a feature curve that are less than 3/4 as sharp, D in [0, 1] (default 0.02)\n"
+    "    --tau T              fc: the paper's reading instead, in edges: feature curves shorter than T\n"
+    "                         edges are discarded and tagging drops the sharp edges one quad beside\n"
+    "                         them (the layout then depends on the resolution)\n"
     "    --no-tagging         fc: keep the sharp edges alongside a feature curve\n"
     "    --no-remove-flat     fc: no flat path removal (--remove-flat, the default, removes them)\n"
     "    --eta H              removal: the cost above which a path is flat (default 0)\n"
@@ -284,6 +290,13 @@ bool parse_option(const std::vector<std::string>& args, std::size_t& i, Partitio
     options.rho = angle(0, pi, "radians");
   } else if (a == "--tau") {
     options.tau = static_cast<std::size_t>(parse_integer(a, value(), 1, 1000000));
+  } else if (a == "--feature-length" || a == "--tagging-distance") {
+    const std::string& text = value();
+    const double x = parse_number(a, text);
+    if (!(x >= 0 && x <= 1))
+      throw Usage_error("option " + a + " needs a fraction of the bounding-box diagonal from 0 to 1, not '" + text +
+                        "'");
+    (a == "--feature-length" ? options.feature_length : options.tagging_distance) = x;
   } else if (a == "--no-tagging") {
     options.tagging = false;
   } else if (a == "--remove-flat") {
@@ -340,9 +353,15 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
 void Partition_options::check() const {
   auto has = [&](const char* o) { return std::find(given.begin(), given.end(), o) != given.end(); };
   const bool fc = method == "fc";
-  for (const char* o :
-       {"--tau", "--no-tagging", "--remove-flat", "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
+  for (const char* o : {"--tau", "--feature-length", "--tagging-distance", "--no-tagging", "--remove-flat",
+                        "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
     if (has(o) && !fc) throw Usage_error(std::string("option ") + o + " applies to --method fc only, not " + method);
+  for (const char* o : {"--feature-length", "--tagging-distance"})
+    if (has(o) && has("--tau"))
+      throw Usage_error(std::string("option ") + o +
+                        " measures lengths relative to the model, --tau counts edges: give one or the other");
+  if (has("--tagging-distance") && !tagging)
+    throw Usage_error("option --tagging-distance sets the tagging, which --no-tagging turns off");
   for (const char* o : {"--eta", "--smooth-angle", "--no-smoothness"})
     if (has(o) && !remove_flat)
       throw Usage_error(std::string("option ") + o + " applies to flat path removal, which --no-remove-flat turns off");

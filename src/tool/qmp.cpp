@@ -179,7 +179,12 @@ Json report_json(const std::string& input, const Partition_options& options, con
                                {"cost_before", r.flips.cost_before},
                                {"cost_after", r.flips.cost_after}};
   if (options.method == "fc") {
-    report["parameters"]["tau"] = options.tau;
+    if (options.counts_edges()) {
+      report["parameters"]["tau"] = options.tau;
+    } else {
+      report["parameters"]["feature_length"] = options.feature_length;
+      if (options.tagging) report["parameters"]["tagging_distance"] = options.tagging_distance;
+    }
     report["parameters"]["tagging"] = options.tagging;
     report["parameters"]["remove_flat"] = options.remove_flat;
     Json curves = Json::array();
