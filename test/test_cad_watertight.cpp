@@ -364,6 +364,27 @@ INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
                            return name;
                          });
 
+// Issue 12: on part_qf, a one-row patch's cross-boundary tangents ran nearly along its side (a
+// sheared mesh quad, 175 degrees between the grid edges), and its surface folded over between two
+// grid vertices: a 173-degree normal jump across a smooth boundary. Smooth boundaries have a
+// dihedral angle below the feature angle (23 degrees) on most of their edges, so the two surfaces'
+// normals differ by a few degrees there (mean 0.5 degrees); 45 degrees is far above that and far
+// below a fold's 150-180.
+TEST(CadWatertight, NoFoldAcrossTheSmoothBoundariesOfPartQf) {
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  Mesh m;
+  qmp::IO::read_quad_mesh((dir / "cad/part_qf.obj").string(), m);
+  for (bool fc : {true, false}) {
+    SCOPED_TRACE(fc ? "fc with flat path removal" : "mcg");
+    const std::vector<int> labels = partition(m, fc);
+    const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+    const auto r = check_watertight(m, labels, model);
+    EXPECT_LT(r.max_normal_jump_smooth, 45.0)
+        << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
+  }
+}
+
 TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {
   Scratch s("cli");
   const std::string qmp = QMP_CLI;

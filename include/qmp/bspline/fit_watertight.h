@@ -32,6 +32,24 @@
 //     both patches then have the tangent plane of that normal at every boundary vertex (G1 at the
 //     vertices exactly, between them approximately, measured by `measure_continuity()`). On
 //     feature chains and the border nothing is projected: a feature stays sharp.
+//  6. No folds (issue 12). The surface's normal S_u x S_v along a side is that of the side's
+//     tangent and the interpolated cross tangent; where a mesh quad is sheared (its cross edge
+//     nearly along the side, 175 degrees between the grid edges on part_qf) or degenerate, the
+//     one-sided difference of step 5 is nearly parallel to the side or tiny, and the interpolant
+//     between two vertices turns over: a 150-180 degree normal jump within one boundary edge,
+//     while the jump at the vertices is zero. So every cross tangent is limited (`limit_shear()`):
+//     at least 30 degrees from the side, on the patch's side of it (oriented by the prescribed
+//     plane, else by the normal of the patch's quads at the vertex), and a component across the
+//     side of at least a quarter of the side's mean grid spacing; in the prescribed plane it stays
+//     there, so G1 at the vertices is kept, and a tangent that satisfies this is left alone. The
+//     same fold comes from a patch corner whose corner quad is reflex or flat (a T-junction on a
+//     valence 3 vertex): its two side tangents, the chains' one-sided differences, then turn the
+//     wrong way. At such a junction the chain end tangents are turned about the normal so that
+//     every corner there turns by 30 to 150 degrees (one common shift of the corner angles between
+//     the tangents that stay: feature and border chains; a patch whose side runs through a
+//     T-junction may bend there by up to 15 degrees). The chain curves are built after that, so
+//     both patches of a chain still share its curve. Not all folds go away: a reflex corner quad
+//     still folds the surface that interpolates its fourth vertex (recorded in benchmark/README.md).
 #ifndef QMP_BSPLINE_FIT_WATERTIGHT_H
 #define QMP_BSPLINE_FIT_WATERTIGHT_H
 
@@ -47,6 +65,7 @@
 #include <CGAL/number_utils.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -136,6 +155,38 @@ Watertight_model model_topology(const FaceGraph& g, const Partition_layout<FaceG
 
 inline Point_3 project_out(const Point_3& d, const Point_3& unit_normal) {
   return d - d.dot(unit_normal) * unit_normal;
+}
+
+// The area vector of the quad a b c d (the cross product of its diagonals, halved).
+inline Point_3 quad_normal(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d) {
+  return 0.5 * (c - a).cross(d - b);
+}
+
+// The smallest angle between a cross-boundary tangent and the side (tangential shear limit), and
+// the smallest component into the patch, relative to the mean grid spacing across the side.
+constexpr double min_cross_angle = 0.5235987755982988;  // 30 degrees
+constexpr double min_cross_length = 0.25;
+
+// The cross-boundary tangent `d` at a side vertex, made to point into the patch's side of the
+// side with an angle of at least `min_cross_angle` to the side's tangent `along` and a component
+// across the side of at least `min_cross_length * spacing`: the frame (along, d), oriented by
+// `unit_normal` (u x v for `u_along`, else v x u reversed), is then a proper one. Its components
+// along `unit_normal` are kept; nothing changes if `d` is already so.
+inline Point_3 limit_shear(const Point_3& d, const Point_3& along, const Point_3& unit_normal, bool u_along,
+                           double spacing) {
+  Point_3 a = project_out(along, unit_normal);
+  if (!(a.norm() > 0)) return d;
+  a.normalize();
+  const Point_3 w = u_along ? unit_normal.cross(a) : a.cross(unit_normal);  // across, into the patch
+  const double alpha = d.dot(a), beta = d.dot(w), gamma = d.dot(unit_normal);
+  const double in_plane = std::sqrt(alpha * alpha + beta * beta);
+  const double beta_min = std::max(std::sin(min_cross_angle) * in_plane, min_cross_length * spacing);
+  if (beta >= beta_min) return d;
+  // Keep the magnitude in the plane (at least the one across), the side of the shear, and turn it.
+  const double length = std::max(in_plane, beta_min);
+  const double new_beta = std::max(beta_min, std::sin(min_cross_angle) * length);
+  const double new_alpha = std::copysign(std::sqrt(std::max(0.0, length * length - new_beta * new_beta)), alpha);
+  return new_alpha * a + new_beta * w + gamma * unit_normal;
 }
 
 // The vertex w0 that continues the edge (w1, v) straight through v, if the mesh is regular there.
@@ -295,6 +346,206 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       frame.plane[v] = normal;
     }
   }
+  // Proper patch corners. A patch's corner frame (its two side tangents there) must turn like the
+  // mesh (u x v along the normal of the patch's corner quad, or the junction's prescribed plane)
+  // by at least `min_cross_angle`: otherwise the surface folds over within the corner's edges
+  // (a reflex or nearly flat corner quad, its one-sided differences running along the mesh
+  // edges). Such a corner gets the tangent of one of its sides turned (within that normal's plane,
+  // `limit_shear()`), a side on a smooth inner chain, when that leaves fewer improper corners at
+  // the junction; the chain's curve follows, for both its patches.
+  {
+    struct Corner_ref {
+      std::size_t patch;
+      int corner;
+    };
+    std::map<std::size_t, std::vector<Corner_ref>> corners_at;
+    for (std::size_t p = 0; p < model.patches.size(); ++p)
+      for (int k = 0; k < 4; ++k) corners_at[model.patches[p].corners[k]].push_back({p, k});
+    // The chain tangent ends of a corner (u side first), with the sign that makes them point
+    // along +u and +v.
+    struct End_ref {
+      Point_3* d;
+      double sign;
+      std::size_t chain;
+    };
+    auto corner_ends = [&](const Corner_ref& c, End_ref& eu, End_ref& ev) {
+      const Model_patch& mp = model.patches[c.patch];
+      auto start = [&](int s) -> End_ref {
+        const Model_side_piece& p = mp.sides[s].front();
+        return p.reversed ? End_ref{&d1[p.chain], -1.0, p.chain} : End_ref{&d0[p.chain], 1.0, p.chain};
+      };
+      auto end = [&](int s) -> End_ref {
+        const Model_side_piece& p = mp.sides[s].back();
+        return p.reversed ? End_ref{&d0[p.chain], -1.0, p.chain} : End_ref{&d1[p.chain], 1.0, p.chain};
+      };
+      switch (c.corner) {
+        case 0:
+          eu = start(0), ev = start(3);
+          break;
+        case 1:
+          eu = end(0), ev = start(1);
+          break;
+        case 2:
+          eu = end(2), ev = end(1);
+          break;
+        default:
+          eu = start(2), ev = end(3);
+          break;
+      }
+    };
+    auto corner_normal = [&](const Corner_ref& c, std::size_t v) -> Point_3 {
+      if (frame.plane[v].squaredNorm() > 0) return frame.plane[v];
+      const Patch_grid<FaceGraph>& grid = layout.grids[c.patch];
+      const int i = c.corner == 0 || c.corner == 3 ? 0 : grid.cols - 1;
+      const int j = c.corner < 2 ? 0 : grid.rows - 1;
+      auto at = [&](int a, int b) -> const Point_3& { return P[get(vim, grid.vertex(a, b))]; };
+      Point_3 nq = internal::quad_normal(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+      if (!(nq.norm() > 0)) nq = frame.normals[v];
+      return nq.norm() > 0 ? Point_3(nq.normalized()) : nq;
+    };
+    auto improper = [&](const Corner_ref& c, std::size_t v) {
+      End_ref eu{}, ev{};
+      corner_ends(c, eu, ev);
+      const Point_3 tu = eu.sign * *eu.d, tv = ev.sign * *ev.d, nq = corner_normal(c, v);
+      return !(tu.cross(tv).dot(nq) >= std::sin(internal::min_cross_angle) * 0.999 * tu.norm() * tv.norm());
+    };
+    const double lo = internal::min_cross_angle, hi = boost::math::constants::pi<double>() - lo;
+    for (const auto& entry : corners_at) {
+      const std::size_t v = entry.first;
+      const std::vector<Corner_ref>& cs = entry.second;
+      bool any = false;
+      for (const Corner_ref& c : cs) any = any || improper(c, v);
+      if (!any) continue;
+      Point_3 normal = frame.plane[v];
+      if (!(normal.squaredNorm() > 0)) {
+        normal = Point_3::Zero();
+        for (const Corner_ref& c : cs) normal += corner_normal(c, v);
+        if (!(normal.norm() > 0)) continue;
+        normal.normalize();
+      }
+      // The corners in counter-clockwise order: the next corner's u end is this one's v end.
+      // In directions away from v (signs `away`), counter-clockwise: corners 0 and 2 turn from
+      // their u side to their v side, corners 1 and 3 from v to u.
+      const std::size_t k = cs.size();
+      std::vector<End_ref> eu(k), ev(k);
+      for (std::size_t i = 0; i < k; ++i) {
+        End_ref a{}, b{};
+        corner_ends(cs[i], a, b);
+        a.sign = a.d == &d0[a.chain] ? 1.0 : -1.0;
+        b.sign = b.d == &d0[b.chain] ? 1.0 : -1.0;
+        if (cs[i].corner % 2 == 0)
+          eu[i] = a, ev[i] = b;
+        else
+          eu[i] = b, ev[i] = a;
+      }
+      std::vector<int> next(k, -1), previous(k, -1);
+      for (std::size_t i = 0; i < k; ++i)
+        for (std::size_t j = 0; j < k; ++j)
+          if (i != j && ev[i].d == eu[j].d) next[i] = static_cast<int>(j), previous[j] = static_cast<int>(i);
+      std::vector<char> done(k, 0);
+      for (std::size_t first = 0; first < k; ++first) {
+        if (done[first]) continue;
+        // A run of corners: a closed cycle, or an open one (a T-junction, the border) from a
+        // corner without a previous one.
+        std::size_t s0 = first;
+        for (std::size_t step = 0; step < k && previous[s0] >= 0 && static_cast<std::size_t>(previous[s0]) != first;
+             ++step)
+          s0 = previous[s0];
+        std::vector<std::size_t> run;
+        for (int c = static_cast<int>(s0); c >= 0 && !done[c]; c = next[c]) {
+          done[c] = 1;
+          run.push_back(c);
+        }
+        bool closed = next[run.back()] == static_cast<int>(run.front());
+        // The run's ends: u end of each corner, then the v end of the last (open runs).
+        std::vector<End_ref> ends;
+        for (std::size_t c : run) ends.push_back(eu[c]);
+        if (!closed) ends.push_back(ev[run.back()]);
+        Point_3 e1 = internal::project_out(ends[0].sign * *ends[0].d, normal);
+        if (!(e1.norm() > 0)) continue;
+        e1.normalize();
+        const Point_3 e2 = normal.cross(e1);
+        const double two_pi = 2 * boost::math::constants::pi<double>();
+        std::vector<double> phi;
+        for (const End_ref& e : ends) {
+          const Point_3 d = e.sign * *e.d;
+          phi.push_back(std::atan2(d.dot(e2), d.dot(e1)));
+        }
+        std::vector<double> gap, gap_lo, gap_hi;
+        double total = 0;
+        for (std::size_t i = 0; i < run.size(); ++i) {
+          const double to = closed && i + 1 == run.size() ? phi[0] : phi[i + 1];
+          gap.push_back(std::fmod(to - phi[i] + 2 * two_pi, two_pi));
+          gap_lo.push_back(lo), gap_hi.push_back(hi);
+          total += gap.back();
+        }
+        auto free_end = [&](const End_ref& e) {
+          return !model.chains[e.chain].feature && !model.chains[e.chain].on_border();
+        };
+        if (!closed && !CGAL::is_border(vertex_of[v], g) && free_end(ends.front()) && free_end(ends.back()) &&
+            ends.front().d != ends.back().d && total < two_pi) {
+          // A T-junction: the patch whose side runs through v closes the turn, its side may bend
+          // there by half the angle limit.
+          gap.push_back(two_pi - total);
+          gap_lo.push_back(lo), gap_hi.push_back(0.5 * two_pi + 0.5 * lo);
+          total = two_pi;
+          closed = true;
+        }
+        if (closed && std::abs(total - two_pi) > 1e-6) continue;  // not one turn around v
+        // Fixed directions: feature and border chains, the ends of an open run; between two
+        // fixed ones, the gaps keep their sum and are brought into their bounds by one shift.
+        std::vector<char> fixed(ends.size(), 0);
+        for (std::size_t i = 0; i < ends.size(); ++i) fixed[i] = !free_end(ends[i]);
+        if (!closed) fixed.front() = fixed.back() = 1;
+        std::size_t start = 0;
+        while (start < ends.size() && !fixed[start]) ++start;
+        if (start == ends.size()) start = 0;  // all free: keep the first end's direction
+        const std::size_t g_count = gap.size();
+        std::vector<double> new_gap = gap;
+        for (std::size_t i0 = 0; i0 < g_count;) {
+          // The gaps from fixed end (start + i0) to the next fixed end.
+          std::size_t i1 = i0 + 1;
+          while (i1 < g_count && !fixed[(start + i1) % ends.size()]) ++i1;
+          if (!closed && start + i1 > g_count) break;
+          double sum = 0, sum_lo = 0, sum_hi = 0;
+          for (std::size_t i = i0; i < i1; ++i) {
+            const std::size_t q = (start + i) % g_count;
+            sum += gap[q], sum_lo += gap_lo[q], sum_hi += gap_hi[q];
+          }
+          auto shifted = [&](double lambda, std::size_t q) {
+            return std::min(gap_hi[q], std::max(gap_lo[q], gap[q] + lambda));
+          };
+          double lambda = 0;
+          if (sum_lo <= sum && sum <= sum_hi) {
+            double a = -two_pi, b = two_pi;
+            for (int it = 0; it < 100; ++it) {
+              double r = 0;
+              for (std::size_t i = i0; i < i1; ++i) r += shifted(0.5 * (a + b), (start + i) % g_count);
+              (r < sum ? a : b) = 0.5 * (a + b);
+            }
+            lambda = 0.5 * (a + b);
+          }
+          const double rest = sum < sum_lo ? (sum - sum_lo) / (i1 - i0) : sum > sum_hi ? (sum - sum_hi) / (i1 - i0) : 0;
+          for (std::size_t i = i0; i < i1; ++i) {
+            const std::size_t q = (start + i) % g_count;
+            new_gap[q] = sum < sum_lo ? gap_lo[q] + rest : sum > sum_hi ? gap_hi[q] + rest : shifted(lambda, q);
+          }
+          i0 = i1;
+        }
+        double angle = phi[start];
+        for (std::size_t i = 1; i < ends.size(); ++i) {
+          const std::size_t e = (start + i) % ends.size();
+          angle += new_gap[(start + i - 1) % g_count];
+          if (fixed[e]) continue;
+          const Point_3 d = ends[e].sign * *ends[e].d;
+          const double along = d.dot(normal);
+          const double r = internal::project_out(d, normal).norm();
+          const Point_3 turned = r * (std::cos(angle) * e1 + std::sin(angle) * e2) + along * normal;
+          *ends[e].d = ends[e].sign * turned;
+        }
+      }
+    }
+  }
   // 3. The chain curves; the tangent planes at the inner vertices of smooth chains.
   for (std::size_t c = 0; c < nc; ++c) {
     Model_chain& mc = model.chains[c];
@@ -393,6 +644,18 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     const internal::Spline_system sys_right(n, jv, flags(jv, own[1])), sys_left(n, jv, flags(jv, own[3])),
         sys_v(n, jv, std::vector<bool>(jv.size(), false));
 
+    // The mean length of the grid edges leaving each side into the patch.
+    std::array<double, 4> spacing{};
+    for (int side = 0; side < 4; ++side) {
+      const int length = side % 2 == 0 ? m : n;
+      for (int t = 0; t <= length; ++t)
+        spacing[side] += (side == 0   ? at(t, 1) - at(t, 0)
+                          : side == 1 ? at(m - 1, t) - at(m, t)
+                          : side == 2 ? at(t, n - 1) - at(t, n)
+                                      : at(1, t) - at(0, t))
+                             .norm();
+      spacing[side] /= length + 1;
+    }
     // Cross-boundary tangents at the side vertices: corners from the adjacent side, the others
     // from the grid, projected into the prescribed tangent plane.
     auto cross = [&](int side, int t) -> Point_3 {
@@ -413,8 +676,24 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       Point_3 d = far >= 2 ? Point_3(0.5 * (-3 * q(0) + 4 * q(1) - q(2))) : Point_3(q(1) - q(0));
       if (!forward) d = -d;
       const std::size_t v = side_vertex(side, t);
-      if (frame.plane[v].squaredNorm() > 0) d = internal::project_out(d, frame.plane[v]);
-      return d;
+      const bool planar = frame.plane[v].squaredNorm() > 0;
+      if (planar) d = internal::project_out(d, frame.plane[v]);
+      // The reference normal: the prescribed plane's, else that of the patch's two quads at v.
+      Point_3 normal = frame.plane[v];
+      if (!planar) {
+        const int i0 = side == 0 || side == 2 ? t - 1 : side == 1 ? m - 1 : 0;
+        const int j0 = side == 1 || side == 3 ? t - 1 : side == 2 ? n - 1 : 0;
+        const int di = side % 2 == 0 ? 1 : 0, dj = 1 - di;
+        normal = internal::quad_normal(at(i0, j0), at(i0 + 1, j0), at(i0 + 1, j0 + 1), at(i0, j0 + 1)) +
+                 internal::quad_normal(at(i0 + di, j0 + dj), at(i0 + di + 1, j0 + dj), at(i0 + di + 1, j0 + dj + 1),
+                                       at(i0 + di, j0 + dj + 1));
+        if (!(normal.norm() > 0)) normal = frame.normals[v];
+        if (!(normal.norm() > 0)) return d;
+        normal.normalize();
+      }
+      const Point_3 along = side % 2 == 0 ? Point_3(at(t + 1, side == 0 ? 0 : n) - at(t - 1, side == 0 ? 0 : n))
+                                          : Point_3(at(side == 3 ? 0 : m, t + 1) - at(side == 3 ? 0 : m, t - 1));
+      return internal::limit_shear(d, along, normal, side % 2 == 0, spacing[side]);
     };
     std::vector<Point_3> tb(m + 1), tt(m + 1), tl(n + 1), tr(n + 1);
     for (int i = 0; i <= m; ++i) {
