@@ -47,7 +47,8 @@
 //     wrong way. At such a junction the chain end tangents are turned about the normal so that
 //     every corner there turns by 30 to 150 degrees (one common shift of the corner angles between
 //     the tangents that stay: feature and border chains; a patch whose side runs through a
-//     T-junction may bend there by up to 15 degrees). The chain curves are built after that, so
+//     T-junction may bend there by up to 15 degrees), unless a tangent would turn by over 90
+//     degrees (its curve would hook within its end edge). The chain curves are built after that, so
 //     both patches of a chain still share its curve. Not all folds go away: a reflex corner quad
 //     still folds the surface that interpolates its fourth vertex (recorded in benchmark/README.md).
 #ifndef QMP_BSPLINE_FIT_WATERTIGHT_H
@@ -410,6 +411,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       return !(tu.cross(tv).dot(nq) >= std::sin(internal::min_cross_angle) * 0.999 * tu.norm() * tv.norm());
     };
     const double lo = internal::min_cross_angle, hi = boost::math::constants::pi<double>() - lo;
+    const double max_corner_turn = boost::math::constants::pi<double>() / 2;
     for (const auto& entry : corners_at) {
       const std::size_t v = entry.first;
       const std::vector<Corner_ref>& cs = entry.second;
@@ -532,6 +534,17 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
           }
           i0 = i1;
         }
+        // A tangent turned far from its chain's chord makes the curve hook within its end edge:
+        // then the junction is left as it was.
+        std::vector<double> new_phi(ends.size(), phi[start]);
+        bool moderate = true;
+        for (std::size_t i = 1; i < ends.size(); ++i) {
+          const std::size_t e = (start + i) % ends.size();
+          new_phi[e] = new_phi[(start + i - 1) % ends.size()] + new_gap[(start + i - 1) % g_count];
+          const double turn = std::remainder(new_phi[e] - phi[e], two_pi);
+          if (!fixed[e] && std::abs(turn) > max_corner_turn) moderate = false;
+        }
+        if (!moderate) continue;
         double angle = phi[start];
         for (std::size_t i = 1; i < ends.size(); ++i) {
           const std::size_t e = (start + i) % ends.size();
