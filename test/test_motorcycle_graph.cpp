@@ -327,3 +327,74 @@ TEST(MotorcycleGraph, WithoutCutsTheCheckerReportsTheAnnulus) {
   EXPECT_FALSE(c.valid);
   EXPECT_NE(c.message.find("not a disk"), std::string::npos) << c.message;
 }
+
+// validate_input(false): for a mesh validated already (read_quad_mesh() validates what it reads),
+// every stage gives what it gives after the validation.
+TEST(MotorcycleGraph, WithoutRevalidationTheResultIsTheSame) {
+  std::vector<Mesh> meshes(2);
+  qmp::make_bracket(meshes[0]);
+  const std::filesystem::path fandisk = shared_meshes() / "paper" / "fandisk.off";
+  if (!shared_meshes().empty() && std::filesystem::exists(fandisk))
+    qmp::IO::read_quad_mesh(fandisk.string(), meshes[1]);
+  else
+    qmp::make_torus(meshes[1], 16, 12);
+  for (const Mesh& m : meshes) {
+    for (qmp::Method method : {qmp::Method::mcg, qmp::Method::fc}) {
+      qmp::Motorcycle_graph<Mesh> checked(m), trusted(m, qmp::parameters::validate_input(false));
+      const auto np = qmp::parameters::method(method).remove_flat_paths(true);
+      const qmp::Partition_statistics a = qmp::run_partition_stages(checked, np);
+      const qmp::Partition_statistics b = qmp::run_partition_stages(trusted, np);
+      EXPECT_EQ(a.patches, b.patches);
+      EXPECT_EQ(a.t_junctions, b.t_junctions);
+      EXPECT_EQ(a.traced_edges, b.traced_edges);
+      EXPECT_EQ(checked.cost(), trusted.cost());
+      ASSERT_EQ(checked.number_of_paths(), trusted.number_of_paths());
+      for (std::size_t i = 0; i < checked.number_of_paths(); ++i)
+        EXPECT_EQ(checked.tracing_state().paths[i].vertices, trusted.tracing_state().paths[i].vertices);
+      std::vector<int> la, lb;
+      checked.patch_labels(la);
+      trusted.patch_labels(lb);
+      EXPECT_EQ(la, lb);
+      EXPECT_TRUE(is_valid(trusted, m));
+    }
+    // the one-call function passes the parameter on
+    std::vector<int> a(num_faces(m)), b(num_faces(m));
+    qmp::partition_quad_mesh(m, boost::make_iterator_property_map(a.begin(), get(CGAL::face_index, m)));
+    qmp::partition_quad_mesh(m, boost::make_iterator_property_map(b.begin(), get(CGAL::face_index, m)),
+                             qmp::parameters::validate_input(false));
+    EXPECT_EQ(a, b);
+  }
+}
+
+// An invalid mesh passed with validate_input(false) is the caller's responsibility: nothing is
+// checked (the constructor raises no error); with the default it is rejected with its location.
+TEST(MotorcycleGraph, WithoutValidationAnInvalidMeshIsNotChecked) {
+  Mesh m;
+  const Mesh::Vertex_index a = m.add_vertex(Point(0, 0, 0)), b = m.add_vertex(Point(1, 0, 0)),
+                           c = m.add_vertex(Point(0, 1, 0));
+  m.add_face(a, b, c);
+  try {
+    qmp::Motorcycle_graph<Mesh> mg(m);
+    ADD_FAILURE() << "a triangle was accepted";
+  } catch (const qmp::Invalid_mesh_error& e) {
+    EXPECT_NE(std::string(e.what()).find("face 0 has 3 vertices"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(qmp::Motorcycle_graph<Mesh> mg(m, qmp::parameters::validate_input(false)));
+}
+
+// The feature edges of all edges at once are those of is_feature_edge() one at a time, for each rho.
+TEST(MotorcycleGraph, FeatureEdgesOfAllEdgesAreThoseOfEachEdge) {
+  Mesh m;
+  qmp::make_bracket(m);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  for (double rho : {0.0, 0.4, 1.2, 0.4, 3.2}) {
+    const std::vector<char>& sharp = mg.feature_edges(rho);
+    ASSERT_EQ(sharp.size(), static_cast<std::size_t>(mg.topology().number_of_edges()));
+    std::size_t count = 0;
+    for (int e = 0; e < mg.topology().number_of_edges(); ++e) {
+      EXPECT_EQ(sharp[e] != 0, mg.is_feature_edge(e, rho)) << "edge " << e << ", rho " << rho;
+      count += sharp[e] != 0;
+    }
+    if (rho == 0.4) EXPECT_GT(count, 0u);
+  }
+}

@@ -109,8 +109,13 @@ class Motorcycle_graph {
   /// \cgalNamedParamsBegin
   ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
   ///   \cgalParamNBegin{geom_traits} an instance of `GeomTraits` \cgalParamNEnd
+  ///   \cgalParamNBegin{validate_input} `bool`, default `true`: run `validate_quad_mesh()` on `g`.
+  ///     `false` skips it for a mesh the caller has validated already (`qmp::IO::read_quad_mesh()`
+  ///     validates what it reads): the result is then the same as with `true`. With `false` and an
+  ///     invalid mesh nothing is checked and the behaviour is undefined: that is the caller's
+  ///     responsibility. \cgalParamNEnd
   /// \cgalNamedParamsEnd
-  /// \throws Invalid_mesh_error if `g` is not a valid quad mesh.
+  /// \throws Invalid_mesh_error if `g` is not a valid quad mesh (and `validate_input` is `true`).
   template <typename NamedParameters = parameters::Default_named_parameters>
   explicit Motorcycle_graph(const FaceGraph& g, const NamedParameters& np = parameters::default_values())
       : graph_(g),
@@ -119,20 +124,25 @@ class Motorcycle_graph {
         traits_(CGAL::parameters::choose_parameter<GeomTraits>(
             CGAL::parameters::get_parameter(np, CGAL::internal_np::geom_traits))),
         state_(internal::Quad_topology()) {
-    validate_quad_mesh(g, np);
+    if (CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::validate_input), true))
+      validate_quad_mesh(g, np);
     vim_ = CGAL::get_initialized_vertex_index_map(g);
     const auto fim = CGAL::get_initialized_face_index_map(g);
     const auto him = CGAL::get_initialized_halfedge_index_map(g);
     topology_ = internal::build_quad_topology(g, vim_, fim, him, halfedges_);
+    // with the mesh's own indices, number i is the element of index i: no tables of descriptors
+    own_indices_ = internal::uses_own_indices(g, vim_, fim, him);
     const auto& vim = vim_;
-    vertices_.assign(num_vertices(g), vertex_descriptor());
+    if (!own_indices_) vertices_.assign(num_vertices(g), vertex_descriptor());
     points_.resize(num_vertices(g));
     for (vertex_descriptor v : vertices(g)) {
-      vertices_[get(vim, v)] = v;
+      if (!own_indices_) vertices_[get(vim, v)] = v;
       points_[get(vim, v)] = get(vpm_, v);
     }
-    faces_.assign(num_faces(g), face_descriptor());
-    for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
+    if (!own_indices_) {
+      faces_.assign(num_faces(g), face_descriptor());
+      for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
+    }
     state_ = internal::Tracing_state(topology_);
   }
 
@@ -143,6 +153,7 @@ class Motorcycle_graph {
   /// valence != 4, border vertex of valence >= 4); extraordinary vertices count as traced from the
   /// start. Returns the number of particles placed.
   std::size_t add_extraordinary_seeds() {
+    labels_valid_ = false;
     seeded_ = true;
     std::size_t placed = 0;
     for (int v = 0; v < topology_.number_of_vertices(); ++v) {
@@ -173,7 +184,7 @@ class Motorcycle_graph {
   template <typename EdgeSpeedMap>
   void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
     travel_time_ = internal::mapped_travel_times(
-        edge_lengths(), [&](int e) { return static_cast<double>(get(speed.map, edge(halfedges_[2 * e], graph_))); });
+        edge_lengths(), [&](int e) { return static_cast<double>(get(speed.map, edge(halfedge_of(2 * e), graph_))); });
     run_engine(internal::Time_table_speed{&travel_time_});
   }
 
@@ -190,15 +201,14 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
     const internal::Feature_curve_parameters options = internal::Feature_curve_parameters::from(np);
-    std::vector<char> sharp(topology_.number_of_edges(), 0);
-    for (int e = 0; e < topology_.number_of_edges(); ++e) sharp[e] = is_feature_edge(e, options.rho);
+    labels_valid_ = false;
     const std::vector<internal::Feature_curve_record> curves =
-        internal::extract_feature_curves(topology_, sharp, dihedral_angles(), options);
+        internal::extract_feature_curves(topology_, feature_edges(options.rho), dihedral_angles(), options);
     internal::add_feature_curve_paths(topology_, state_, curves, pending_);
     std::vector<Feature_curve> result;
     for (const internal::Feature_curve_record& c : curves) {
       Feature_curve fc{{}, c.type};
-      for (int v : c.vertices) fc.vertices.push_back(vertices_[v]);
+      for (int v : c.vertices) fc.vertices.push_back(vertex(v));
       result.push_back(std::move(fc));
     }
     feature_curves_.insert(feature_curves_.end(), curves.begin(), curves.end());
@@ -221,6 +231,7 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   Removal_statistics remove_flat_paths(const NamedParameters& np = parameters::default_values()) {
     const internal::Removal_parameters options = internal::Removal_parameters::from(np);
+    labels_valid_ = false;
     auto kink = [this, &options](int v, int h) {
       return internal::boundary_kink(topology_, points_, v, h, options.smooth_angle, traits_);
     };
@@ -237,6 +248,7 @@ class Motorcycle_graph {
 
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
+    labels_valid_ = false;
     if (state_.paths.empty() && pending_.empty() && feature_curves_.empty() && !seeded_) return;  // nothing to clear
     state_ = internal::Tracing_state(topology_);
     pending_.clear();
@@ -251,6 +263,7 @@ class Motorcycle_graph {
   /// false, changing nothing, if it is no PF operation (the path ends at an extraordinary vertex) or
   /// its result would not be a structured partition. Path indices are kept.
   bool flip(std::size_t path, std::size_t position) {
+    labels_valid_ = false;
     return with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
           topology_, state_, dihedral_angles(), speed, Seed_order{this}, internal::Path_cost());
@@ -274,6 +287,7 @@ class Motorcycle_graph {
   Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(),
                              const OnFlip& on_flip = OnFlip()) {
     const internal::Flip_parameters options = internal::Flip_parameters::from(np);
+    labels_valid_ = false;
     const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(topology_, state_, dihedral_angles(),
                                                                                 speed, Seed_order{this}, options.cost);
@@ -288,6 +302,7 @@ class Motorcycle_graph {
   /// `Path_kind::cut`); see `cut_non_disk_regions.h`. Returns the number of paths added.
   /// \throws Partition_failure if some region cannot be cut (not observed on any test mesh).
   std::size_t cut_non_disk_regions() {
+    labels_valid_ = false;
     auto vertex_less = [this](int a, int b) {
       const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points_[a], points_[b]);
       return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
@@ -306,7 +321,7 @@ class Motorcycle_graph {
     const internal::Path_record& r = state_.paths[i];
     Path p{{}, r.kind, r.end};
     p.vertices.reserve(r.vertices.size());
-    for (int v : r.vertices) p.vertices.push_back(vertices_[v]);
+    for (int v : r.vertices) p.vertices.push_back(vertex(v));
     return p;
   }
 
@@ -326,14 +341,14 @@ class Motorcycle_graph {
   void output_edge_paths(EdgePathMap edge_path) const {
     using Value = typename boost::property_traits<EdgePathMap>::value_type;
     for (int e = 0; e < topology_.number_of_edges(); ++e)
-      put(edge_path, edge(halfedges_[2 * e], graph_), static_cast<Value>(state_.edge_path[e]));
+      put(edge_path, edge(halfedge_of(2 * e), graph_), static_cast<Value>(state_.edge_path[e]));
   }
 
   /// Writes `true` for the edges on a path, `false` for the others.
   template <typename EdgeIsConstrainedMap>
   void output_constrained_edges(EdgeIsConstrainedMap constrained) const {
     for (int e = 0; e < topology_.number_of_edges(); ++e)
-      put(constrained, edge(halfedges_[2 * e], graph_), state_.edge_path[e] != -1);
+      put(constrained, edge(halfedge_of(2 * e), graph_), state_.edge_path[e] != -1);
   }
 
   /// Writes, for each face, the index of its patch (0 to number of patches - 1, numbered in the
@@ -343,20 +358,20 @@ class Motorcycle_graph {
     using Value = typename boost::property_traits<FacePatchMap>::value_type;
     std::vector<int> label;
     const std::size_t n = patch_labels(label);
-    for (int f = 0; f < topology_.number_of_faces(); ++f) put(face_patch, faces_[f], static_cast<Value>(label[f]));
+    for (int f = 0; f < topology_.number_of_faces(); ++f) put(face_patch, face(f), static_cast<Value>(label[f]));
     return n;
   }
 
   /// The patch of each face, by face index; returns the number of patches.
   std::size_t patch_labels(std::vector<int>& label) const {
-    return static_cast<std::size_t>(internal::label_regions(
-        topology_, [this](int e) { return topology_.is_border_edge(e) || state_.edge_path[e] != -1; }, label));
+    label = cached_labels();
+    return patch_count_;
   }
 
   Partition_statistics statistics() const {
     Partition_statistics s;
-    std::vector<int> label;
-    s.patches = patch_labels(label);
+    cached_labels();
+    s.patches = patch_count_;
     s.paths = number_of_paths();
     for (const internal::Path_record& p : state_.paths) {
       if (p.kind == Path_kind::cut) ++s.cut_paths;
@@ -382,8 +397,10 @@ class Motorcycle_graph {
 
   /// theta(e) of every edge, by edge index (computed on first use; see dihedral_angles.h).
   const std::vector<double>& dihedral_angles() const {
-    if (theta_.empty() && topology_.number_of_edges() > 0)
-      theta_ = internal::dihedral_angles(topology_, points_, traits_);
+    if (theta_.empty() && topology_.number_of_edges() > 0) {
+      theta_ = internal::dihedral_angles(topology_, face_normals(), traits_);
+      std::vector<typename GeomTraits::Vector_3>().swap(normals_);
+    }
     return theta_;
   }
 
@@ -404,11 +421,12 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   Feature_coverage feature_coverage(const NamedParameters& np = parameters::default_values()) const {
     const double rho = CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::rho), 0.4);
+    const std::vector<char>& sharp = feature_edges(rho, true);  // first: its normals then serve theta
     const std::vector<double>& theta = dihedral_angles();
     Feature_coverage c;
     double total = 0, on_paths = 0;
     for (int e = 0; e < topology_.number_of_edges(); ++e) {
-      if (!is_feature_edge(e, rho)) continue;
+      if (!sharp[e]) continue;
       ++c.feature_edges;
       total += theta[e];
       if (state_.edge_path[e] != -1) {
@@ -422,14 +440,26 @@ class Motorcycle_graph {
 
   /// Whether edge `e` (internal index) has a dihedral angle above `rho`, by an exact predicate.
   bool is_feature_edge(int e, double rho) const { return internal::is_sharp_edge(topology_, points_, e, rho, traits_); }
+
+  /// `is_feature_edge(e, rho)` of every edge, by edge index (1 for a feature edge); computed on
+  /// first use for a given `rho` and kept until it is asked for another.
+  const std::vector<char>& feature_edges(double rho) const { return feature_edges(rho, false); }
   /// @}
 
   /// \name Access to the internal numbering (vertex and face indices of the index maps)
   /// @{
   const internal::Quad_topology& topology() const { return topology_; }
   const internal::Tracing_state& tracing_state() const { return state_; }
-  vertex_descriptor vertex(int i) const { return vertices_[i]; }
-  face_descriptor face(int i) const { return faces_[i]; }
+  vertex_descriptor vertex(int i) const {
+    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return vertex_descriptor(static_cast<typename FaceGraph::size_type>(i));
+    return vertices_[i];
+  }
+  face_descriptor face(int i) const {
+    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return face_descriptor(static_cast<typename FaceGraph::size_type>(i));
+    return faces_[i];
+  }
   const Point_3& point(int i) const { return points_[i]; }
   int index(vertex_descriptor v) const { return static_cast<int>(get(vim_, v)); }
   const GeomTraits& geom_traits() const { return traits_; }
@@ -454,6 +484,7 @@ class Motorcycle_graph {
 
   template <typename SpeedPolicy>
   void run_engine(const SpeedPolicy& speed) {
+    labels_valid_ = false;
     const Seed_order seed_order{this};
     internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
     for (const internal::Pending_particle& p : pending_)
@@ -477,8 +508,42 @@ class Motorcycle_graph {
     return length_;
   }
 
+  // The patch of each face for the current paths, flooded once per change of the paths (the
+  // recorder's snapshots, the statistics and the tool's output all ask for them).
+  const std::vector<int>& cached_labels() const {
+    if (!labels_valid_) {
+      patch_count_ = static_cast<std::size_t>(internal::label_regions(
+          topology_, [this](int e) { return topology_.is_border_edge(e) || state_.edge_path[e] != -1; }, labels_));
+      labels_valid_ = true;
+    }
+    return labels_;
+  }
+
+  // The face normals that the dihedral angles and the feature edges are computed from. They are
+  // released once used, except when the feature edges are computed for `feature_coverage()`,
+  // which asks for the dihedral angles next: then one pass over the faces serves both.
+  const std::vector<typename GeomTraits::Vector_3>& face_normals() const {
+    if (normals_.empty()) normals_ = internal::face_normals(topology_, points_, traits_);
+    return normals_;
+  }
+  const std::vector<char>& feature_edges(double rho, bool keep_normals_for_theta) const {
+    if (sharp_rho_ != rho || sharp_.size() != static_cast<std::size_t>(topology_.number_of_edges())) {
+      sharp_ = internal::sharp_edges(topology_, face_normals(), rho, traits_);
+      sharp_rho_ = rho;
+    }
+    if (!keep_normals_for_theta || !theta_.empty()) std::vector<typename GeomTraits::Vector_3>().swap(normals_);
+    return sharp_;
+  }
+
+  halfedge_descriptor halfedge_of(int h) const {
+    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return halfedge_descriptor(static_cast<typename FaceGraph::size_type>(h));
+    return halfedges_[h];
+  }
+
   // Paths that never crossed an edge (their first edge went to another path) carry nothing.
   void drop_empty_paths() {
+    labels_valid_ = false;
     std::vector<int> new_id(state_.paths.size(), -1);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < state_.paths.size(); ++i) {
@@ -498,15 +563,23 @@ class Motorcycle_graph {
   GeomTraits traits_;
   internal::Quad_topology topology_;
   internal::Tracing_state state_;
-  std::vector<halfedge_descriptor> halfedges_;
+  std::vector<halfedge_descriptor> halfedges_;  // by halfedge number, vertices_ and faces_ by index,
+                                                // all three empty with the mesh's own indices
+  bool own_indices_ = false;
   std::vector<vertex_descriptor> vertices_;
   std::vector<face_descriptor> faces_;
   std::vector<Point_3> points_;
   std::vector<internal::Pending_particle> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
-  std::vector<double> travel_time_;     // per edge, of the last trace; empty for Constant_speed
-  mutable std::vector<double> theta_;   // dihedral angles, on first use
-  mutable std::vector<double> length_;  // edge lengths, on first use
+  std::vector<double> travel_time_;                             // per edge, of the last trace; empty for Constant_speed
+  mutable std::vector<double> theta_;                           // dihedral angles, on first use
+  mutable std::vector<double> length_;                          // edge lengths, on first use
+  mutable std::vector<char> sharp_;                             // feature edges for sharp_rho_, on first use
+  mutable std::vector<typename GeomTraits::Vector_3> normals_;  // face normals, while in use (face_normals())
+  mutable double sharp_rho_ = -1;
+  mutable std::vector<int> labels_;  // patch of each face, valid while labels_valid_
+  mutable std::size_t patch_count_ = 0;
+  mutable bool labels_valid_ = false;
   std::vector<internal::Feature_curve_record> feature_curves_;
   bool seeded_ = false;
   Flip_statistics last_flip_;

@@ -117,8 +117,8 @@ class Partition_recorder : public Default_partition_visitor {
     r.has_snapshot = true;
     r.statistics = mg.statistics();
     const auto np = parameters::alpha(cost_.alpha).epsilon(cost_.epsilon);
+    r.coverage = mg.feature_coverage(parameters::rho(rho_));  // first: the normals serve both
     r.cost = mg.cost(np);
-    r.coverage = mg.feature_coverage(parameters::rho(rho_));
     if (!keep_paths_) return;
     const auto& paths = mg.tracing_state().paths;
     r.paths.reserve(paths.size());

@@ -34,6 +34,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace qmp {
@@ -54,6 +56,24 @@ bool dihedral_angle_exceeds(const typename GeomTraits::Vector_3& n1, const typen
 
 namespace internal {
 
+/// 2^k, for k in the exponent range of normal doubles read from the bits (what `std::ldexp(1.0, k)`
+/// gives, without its call: the normals of a million quads take four of them each).
+inline double power_of_two(int k) {
+  if (k < -1022 || k > 1023) return std::ldexp(1.0, k);
+  const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+  double d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
+
+/// `std::ilogb(x)` for a finite x > 0, from the bits when x is normal.
+inline int binary_exponent(double x) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  return biased != 0 ? biased - 1023 : std::ilogb(x);
+}
+
 /// `v` times a power of two that brings its largest coordinate into [1, 2) (exact); `v` itself if
 /// it is null or not finite.
 template <typename GeomTraits>
@@ -61,9 +81,9 @@ typename GeomTraits::Vector_3 scaled_to_unit_size(const typename GeomTraits::Vec
   const double largest = std::max(
       {std::fabs(CGAL::to_double(v.x())), std::fabs(CGAL::to_double(v.y())), std::fabs(CGAL::to_double(v.z()))});
   if (!(largest > 0) || !std::isfinite(largest)) return v;
-  const int exponent = std::ilogb(largest);
+  const int exponent = binary_exponent(largest);
   // two half steps: 2^-exponent alone overflows for subnormal coordinates
-  const double half = std::ldexp(1.0, -(exponent / 2)), rest = std::ldexp(1.0, -(exponent - exponent / 2));
+  const double half = power_of_two(-(exponent / 2)), rest = power_of_two(-(exponent - exponent / 2));
   auto scale = traits.construct_scaled_vector_3_object();
   return scale(scale(v, typename GeomTraits::FT(half)), typename GeomTraits::FT(rest));
 }
@@ -115,13 +135,32 @@ double dihedral_angle(const Quad_topology& m, const std::vector<typename GeomTra
                        traits);
 }
 
-/// theta of every edge of `m`, by edge index.
+/// The normal of every face of `m` (`face_normal()`), by face index: computed once per face, where
+/// a loop over the edges would compute each twice.
+template <typename GeomTraits>
+std::vector<typename GeomTraits::Vector_3> face_normals(const Quad_topology& m,
+                                                        const std::vector<typename GeomTraits::Point_3>& points,
+                                                        const GeomTraits& traits) {
+  std::vector<typename GeomTraits::Vector_3> normals;
+  normals.reserve(static_cast<std::size_t>(m.number_of_faces()));
+  for (int f = 0; f < m.number_of_faces(); ++f) normals.push_back(face_normal(m, points, f, traits));
+  return normals;
+}
+
+/// theta of every edge of `m`, by edge index: `dihedral_angle()` of each, from the normals of
+/// `face_normals()`.
+template <typename GeomTraits>
+std::vector<double> dihedral_angles(const Quad_topology& m, const std::vector<typename GeomTraits::Vector_3>& normals,
+                                    const GeomTraits& traits) {
+  std::vector<double> theta(m.number_of_edges());
+  for (int e = 0; e < m.number_of_edges(); ++e)
+    theta[e] = m.is_border_edge(e) ? 0. : angle_between(normals[m.face[2 * e]], normals[m.face[2 * e + 1]], traits);
+  return theta;
+}
 template <typename GeomTraits>
 std::vector<double> dihedral_angles(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points,
                                     const GeomTraits& traits) {
-  std::vector<double> theta(m.number_of_edges());
-  for (int e = 0; e < m.number_of_edges(); ++e) theta[e] = dihedral_angle(m, points, e, traits);
-  return theta;
+  return dihedral_angles(m, face_normals(m, points, traits), traits);
 }
 
 /// Whether edge `e` of `m` is a feature edge, theta(e) > `rho`, decided with
@@ -133,6 +172,21 @@ bool is_sharp_edge(const Quad_topology& m, const std::vector<typename GeomTraits
   const auto n1 = face_normal(m, points, m.face[2 * e], traits), n2 = face_normal(m, points, m.face[2 * e + 1], traits);
   if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) return false;
   return dihedral_angle_exceeds(n1, n2, rho, traits);
+}
+
+/// `is_sharp_edge()` of every edge of `m` (1 for a feature edge), by edge index, from the normals
+/// of `face_normals()`.
+template <typename GeomTraits>
+std::vector<char> sharp_edges(const Quad_topology& m, const std::vector<typename GeomTraits::Vector_3>& normals,
+                              double rho, const GeomTraits& traits) {
+  std::vector<char> sharp(m.number_of_edges(), 0);
+  for (int e = 0; e < m.number_of_edges(); ++e) {
+    if (m.is_border_edge(e)) continue;
+    const auto &n1 = normals[m.face[2 * e]], &n2 = normals[m.face[2 * e + 1]];
+    if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) continue;
+    sharp[e] = dihedral_angle_exceeds(n1, n2, rho, traits) ? 1 : 0;
+  }
+  return sharp;
 }
 
 }  // namespace internal

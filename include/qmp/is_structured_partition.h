@@ -49,8 +49,9 @@ inline Partition_check fail(const std::string& message) {
 
 /// Checks the partition `face_patch` (any integer labels, by face index) of `m`, and the paths
 /// (vertex index sequences) if `paths` is not null.
-inline Partition_check check_partition(const Quad_topology& m, const std::vector<long long>& face_patch,
-                                       const std::vector<std::vector<int>>* paths) {
+template <typename Label>
+Partition_check check_partition(const Quad_topology& m, const std::vector<Label>& face_patch,
+                                const std::vector<std::vector<int>>* paths) {
   const int nf = m.number_of_faces();
   auto differs = [&](int e) {
     return m.is_border_edge(e) || face_patch[m.face[2 * e]] != face_patch[m.face[2 * e + 1]];
@@ -108,7 +109,7 @@ inline Partition_check check_partition(const Quad_topology& m, const std::vector
   for (int f = 0; f < nf; ++f) faces[region[f]].push_back(f);
   std::map<long long, int> region_of_patch;
   for (int r = 0; r < n; ++r) {
-    const long long id = face_patch[faces[r].front()];
+    const long long id = static_cast<long long>(face_patch[faces[r].front()]);
     if (!region_of_patch.emplace(id, r).second) {
       std::ostringstream out;
       out << "patch " << id << " is not connected (faces " << faces[region_of_patch[id]].front() << " and "

@@ -43,6 +43,7 @@ enum remove_flat_paths_t { remove_flat_paths };
 enum eta_t { eta };
 enum smoothness_t { smoothness };
 enum smooth_angle_t { smooth_angle };
+enum validate_input_t { validate_input };
 }  // namespace internal_np
 
 /// A pack of named parameters; see the comment at the top of this file.
@@ -73,6 +74,7 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::eta_t, eta)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smoothness_t, smoothness)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smooth_angle_t, smooth_angle)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::validate_input_t, validate_input)
 
   // CGAL's parameters, returning qmp packs so that qmp's parameters can follow them.
 #define CGAL_add_named_parameter(X, Y, Z) QMP_ADD_NAMED_PARAMETER(CGAL::internal_np::X, Z)
@@ -129,6 +131,11 @@ QMP_FREE_NAMED_PARAMETER(eta_t, eta)
 QMP_FREE_NAMED_PARAMETER(smoothness_t, smoothness)
 /// The angle P of the smoothness criterion, radians (default 25 degrees).
 QMP_FREE_NAMED_PARAMETER(smooth_angle_t, smooth_angle)
+/// Whether `Motorcycle_graph` (and so `partition_quad_mesh()`) validates its input with
+/// `validate_quad_mesh()` (default true). `false` is for a mesh already validated, such as one from
+/// `qmp::IO::read_quad_mesh()`: the check is then not run twice. An invalid mesh passed with
+/// `false` is the caller's responsibility: the behaviour is undefined (no error is raised).
+QMP_FREE_NAMED_PARAMETER(validate_input_t, validate_input)
 #undef QMP_FREE_NAMED_PARAMETER
 
 // Every CGAL parameter can start a qmp pack too.

@@ -58,7 +58,13 @@ std::vector<Patch_grid<FaceGraph>> extract_patch_grids(const FaceGraph& g, FaceP
     label[get(fim, f)] = static_cast<long long>(get(face_patch, f));
   }
   std::map<long long, std::vector<int>> patch_faces;
-  for (int f = 0; f < m.number_of_faces(); ++f) patch_faces[label[f]].push_back(f);
+  {
+    auto run = patch_faces.end();  // faces of one patch mostly come in runs: no search for each
+    for (int f = 0; f < m.number_of_faces(); ++f) {
+      if (run == patch_faces.end() || run->first != label[f]) run = patch_faces.try_emplace(label[f]).first;
+      run->second.push_back(f);
+    }
+  }
   auto separates = [&](int h) {
     const int e = h >> 1;
     return m.is_border_edge(e) || label[m.face[2 * e]] != label[m.face[2 * e + 1]];

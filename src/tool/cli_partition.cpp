@@ -154,20 +154,24 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
                std::to_string(num_faces(mesh)) +
                "\nproperty list uchar int vertex_indices\nproperty int patch\nproperty uchar red\n"
                "property uchar green\nproperty uchar blue\nproperty uchar alpha\nend_header\n");
+      // one record per element, appended whole (the same bytes as field after field)
       for (Mesh::Vertex_index v : vertices(mesh)) {
         const auto& p = mesh.point(v);
-        out.binary(static_cast<double>(p.x()));
-        out.binary(static_cast<double>(p.y()));
-        out.binary(static_cast<double>(p.z()));
+        const double xyz[3] = {static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
+        out.binary(xyz);
       }
+      std::vector<std::int32_t> corners;
       for (Mesh::Face_index f : faces(mesh)) {
-        out.binary(static_cast<unsigned char>(degree(f, mesh)));
+        corners.clear();
         for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh))
-          out.binary(static_cast<std::int32_t>(static_cast<std::size_t>(v)));
+          corners.push_back(static_cast<std::int32_t>(static_cast<std::size_t>(v)));
+        out.binary(static_cast<unsigned char>(corners.size()));  // degree(f, mesh)
+        out.text(reinterpret_cast<const char*>(corners.data()), corners.size() * sizeof(std::int32_t));
         const int patch = face_patch[f];
         const CGAL::IO::Color& c = colour[static_cast<std::size_t>(patch)];
         out.binary(static_cast<std::int32_t>(patch));
-        for (unsigned char channel : {c.r(), c.g(), c.b(), static_cast<unsigned char>(255)}) out.binary(channel);
+        const unsigned char rgba[4] = {c.r(), c.g(), c.b(), static_cast<unsigned char>(255)};
+        out.binary(rgba);
       }
     } else if (format == Mesh_format::off) {
       // OFF has no named face properties: the patch is the face's colour (0..255 per channel)
@@ -400,9 +404,9 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
     clock = std::chrono::steady_clock::now();
     return ms;
   };
-  qmp::IO::read_quad_mesh(input, out.mesh);
+  qmp::IO::read_quad_mesh(input, out.mesh);  // validates what it reads
   lap("read");
-  Graph mg(out.mesh);
+  Graph mg(out.mesh, qmp::parameters::validate_input(false));  // not twice
   lap("validate");
 
   const qmp::Method method = options.method_enum();
@@ -484,10 +488,9 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   out.feature_curves = mg.feature_curve_records();
   for (int v = 0; v < mg.topology().number_of_vertices(); ++v)
     if (mg.topology().is_extraordinary(v)) out.extraordinary_vertices.push_back(static_cast<std::size_t>(v));
-  std::vector<long long> labels(out.face_patch.begin(), out.face_patch.end());
   std::vector<std::vector<int>> path_vertices;
   for (const qmp::internal::Path_record& p : out.paths) path_vertices.push_back(p.vertices);
-  const qmp::Partition_check check = qmp::internal::check_partition(mg.topology(), labels, &path_vertices);
+  const qmp::Partition_check check = qmp::internal::check_partition(mg.topology(), out.face_patch, &path_vertices);
   if (!check.valid) throw qmp::Partition_failure(input + ": the partition is not structured: " + check.message);
   lap("check");
 

@@ -37,6 +37,12 @@
 #include "fit_command.h"
 #endif
 
+#if defined(__linux__) && defined(__GLIBC__)
+#include <cstdlib>
+
+#include <unistd.h>
+#endif
+
 namespace {
 
 using namespace qmp_cli;
@@ -355,7 +361,30 @@ int run_example(const std::vector<std::string>& args) {
 
 }  // namespace
 
+namespace {
+
+// The arrays of a large mesh (hundreds of megabytes at a million quads) on transparent huge pages:
+// glibc's malloc asks for them (madvise) with the tunable glibc.malloc.hugetlb=1, which is read
+// when a program starts only, so the tool runs itself again with it once. On this machine's
+// virtualised kernel a page fault costs microseconds, and faulting in 4 KiB pages took half of
+// `qmp partition`'s CPU time at 1.5M quads (benchmark/README.md). Nothing else changes; a
+// GLIBC_TUNABLES of the user's is left alone (and turns this off), and if the executable cannot
+// be run again the tool goes on as it is.
+void run_with_huge_pages(char** argv) {
+#if defined(__linux__) && defined(__GLIBC__)
+  if (std::getenv("GLIBC_TUNABLES") != nullptr) return;
+  if (::setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) != 0) return;
+  ::execv("/proc/self/exe", argv);
+  ::unsetenv("GLIBC_TUNABLES");  // not run again: go on without
+#else
+  (void)argv;
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  run_with_huge_pages(argv);
   std::vector<std::string> args = split_option_values(std::vector<std::string>(argv + 1, argv + argc));
   try {
     if (args.empty()) {

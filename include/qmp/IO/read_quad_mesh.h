@@ -342,10 +342,19 @@ void read_off(Text_lines& in, const std::string& file, unsigned long long file_s
   }
 }
 
+// An OBJ file has no counts: the arrays are reserved from the file's size, for file_size / 64
+// vertices and as many quads (a quad mesh has about as many of each, their lines of about 45 bytes
+// each with double coordinates: room for both with a margin). Reserving takes address space, not
+// memory (the pages left unused are never touched); a file of shorter lines grows them as before.
 template <typename Point>
-void read_obj(Text_lines& in, const std::string& file, std::vector<Point>& points, Flat_polygons& polygons) {
+void read_obj(Text_lines& in, const std::string& file, unsigned long long file_size, std::vector<Point>& points,
+              Flat_polygons& polygons) {
   points.clear();
   polygons.clear();
+  const std::size_t lines = static_cast<std::size_t>(file_size / 64);
+  points.reserve(lines);
+  polygons.ends.reserve(lines);
+  polygons.indices.reserve(4 * lines);
   std::vector<Token>& t = in.tokens;
   const std::size_t& line_number = in.line_number;
   while (in.next_with_tokens()) {
@@ -759,7 +768,7 @@ void read_flat_polygon_soup(const std::string& file, std::vector<Point>& points,
   if (ext == "off")
     read_off(in, file, size, points, polygons);
   else
-    read_obj(in, file, points, polygons);
+    read_obj(in, file, size, points, polygons);
 }
 
 // The mesh of a validated soup: `polygon_soup_to_polygon_mesh()` for any mesh type, ...

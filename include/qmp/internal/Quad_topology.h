@@ -16,7 +16,13 @@
 #include <boost/graph/graph_traits.hpp>
 
 #include <cstdint>
+#include <type_traits>
 #include <vector>
+
+namespace CGAL {
+template <typename P>
+class Surface_mesh;
+}  // namespace CGAL
 
 namespace qmp {
 namespace internal {
@@ -98,14 +104,84 @@ void flood_region(const Quad_topology& m, int seed, const SeparatesEdge& separat
   }
 }
 
+template <typename FaceGraph>
+struct Is_surface_mesh : std::false_type {};
+template <typename P>
+struct Is_surface_mesh<CGAL::Surface_mesh<P>> : std::true_type {};
+
+/// Whether `build_quad_topology(g, vertex_index, face_index, halfedge_index, ...)` numbers
+/// everything by the mesh's own indices: `g` a `CGAL::Surface_mesh` without removed elements and
+/// the maps its own index maps. There edge e has the halfedges 2e and 2e + 1 and `edges(g)` runs
+/// through them in that order, so vertex, face and halfedge number i is the mesh's element of
+/// index i and no table of descriptors is needed.
+template <typename FaceGraph, typename VertexIndexMap, typename FaceIndexMap, typename HalfedgeIndexMap>
+bool uses_own_indices(const FaceGraph& g, VertexIndexMap, FaceIndexMap, HalfedgeIndexMap) {
+  if constexpr (Is_surface_mesh<FaceGraph>::value &&
+                std::is_same_v<VertexIndexMap,
+                               typename boost::property_map<FaceGraph, boost::vertex_index_t>::const_type> &&
+                std::is_same_v<FaceIndexMap,
+                               typename boost::property_map<FaceGraph, boost::face_index_t>::const_type> &&
+                std::is_same_v<HalfedgeIndexMap,
+                               typename boost::property_map<FaceGraph, boost::halfedge_index_t>::const_type>)
+    return !g.has_garbage();
+  else
+    return false;
+}
+
+/// `build_quad_topology()` of a mesh for which `uses_own_indices()`, read from its arrays.
+template <typename SurfaceMesh>
+Quad_topology surface_mesh_topology(const SurfaceMesh& g) {
+  using H = typename SurfaceMesh::Halfedge_index;
+  using size_type = typename SurfaceMesh::size_type;
+  Quad_topology t;
+  const std::size_t nv = g.number_of_vertices(), nf = g.number_of_faces(), nh = g.number_of_halfedges();
+  t.next.resize(nh);
+  t.target.resize(nh);
+  t.face.resize(nh);
+  t.out.assign(nv, Quad_topology::null);
+  t.valence.assign(nv, 0);
+  t.on_border.assign(nv, 0);
+  t.face_halfedge.assign(nf, Quad_topology::null);
+  for (std::size_t h = 0; h < nh; ++h) {
+    const H hd(static_cast<size_type>(h));
+    t.next[h] = static_cast<int>(g.next(hd).idx());
+    const int v = static_cast<int>(g.target(hd).idx());
+    t.target[h] = v;
+    const auto fd = g.face(hd);
+    if (fd == SurfaceMesh::null_face()) {
+      t.face[h] = Quad_topology::null;
+    } else {
+      const int f = static_cast<int>(fd.idx());
+      t.face[h] = f;
+      if (t.face_halfedge[f] == Quad_topology::null) t.face_halfedge[f] = static_cast<int>(h);
+    }
+    ++t.valence[v];
+  }
+  for (int h = 0; h < static_cast<int>(nh); ++h) {
+    const int s = t.target[h ^ 1];
+    if (t.out[s] == Quad_topology::null) t.out[s] = h;
+    if (t.face[h] == Quad_topology::null) {
+      t.on_border[t.target[h]] = 1;
+      t.on_border[s] = 1;
+    }
+  }
+  return t;
+}
+
 /// Copies the connectivity of `g`. `vertex_index` and `face_index` give the numbering of vertices
 /// and faces (an index map initialised on `g`); edges are numbered in the order of `edges(g)`.
-/// `halfedge_descriptors` receives, for each halfedge number, the descriptor in `g`.
+/// `halfedge_descriptors` receives, for each halfedge number, the descriptor in `g`; it is left
+/// empty when `uses_own_indices()`: the numbers are then the mesh's own indices.
 template <typename FaceGraph, typename VertexIndexMap, typename FaceIndexMap, typename HalfedgeIndexMap>
 Quad_topology build_quad_topology(
     const FaceGraph& g, VertexIndexMap vertex_index, FaceIndexMap face_index, HalfedgeIndexMap halfedge_index,
     std::vector<typename boost::graph_traits<FaceGraph>::halfedge_descriptor>& halfedge_descriptors) {
   using GT = boost::graph_traits<FaceGraph>;
+  if constexpr (Is_surface_mesh<FaceGraph>::value)
+    if (uses_own_indices(g, vertex_index, face_index, halfedge_index)) {
+      halfedge_descriptors.clear();
+      return surface_mesh_topology(g);
+    }
   Quad_topology t;
   const std::size_t nv = num_vertices(g), nf = num_faces(g), ne = num_edges(g);
   t.next.assign(2 * ne, Quad_topology::null);
