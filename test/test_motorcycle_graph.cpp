@@ -395,6 +395,8 @@ TEST(MotorcycleGraph, FeatureEdgesOfAllEdgesAreThoseOfEachEdge) {
       EXPECT_EQ(sharp[e] != 0, mg.is_feature_edge(e, rho)) << "edge " << e << ", rho " << rho;
       count += sharp[e] != 0;
     }
-    if (rho == 0.4) EXPECT_GT(count, 0u);
+    if (rho == 0.4) {
+      EXPECT_GT(count, 0u);
+    }
   }
 }
