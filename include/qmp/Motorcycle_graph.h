@@ -291,7 +291,12 @@ class Motorcycle_graph {
     const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(topology_, state_, dihedral_angles(),
                                                                                 speed, Seed_order{this}, options.cost);
-      return flipper.run(options, on_flip);
+      // each applied operation changes the paths: labels that `on_flip` asks for are of that step
+      auto seen = [this, &on_flip](const Flip_step& step) {
+        labels_valid_ = false;
+        on_flip(step);
+      };
+      return flipper.run(options, seen);
     });
     drop_empty_paths();
     last_flip_ = stats;
