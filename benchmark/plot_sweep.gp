@@ -8,7 +8,7 @@
 set terminal svg size 1500,560 dynamic font "sans,12" background "white"
 set output "sweep.svg"
 set datafile separator ","
-set key outside right top font ",10" spacing 1.1
+set key inside left bottom font ",10" spacing 1.1 box opaque
 set grid xtics ytics lc rgb "#dddddd"
 
 is(label) = strcol("setting") eq label
@@ -22,7 +22,7 @@ set ylabel "coverage - straight-chain bound"
 set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb "#888888" dt 2
 set arrow 2 from 1.15, graph 0 to 1.15, graph 1 nohead lc rgb "#888888" dt 2
 plot "sweep.csv" using (has("length") && !has("no-tagging") ? column("patches_vs_ref") : 1/0):"coverage_minus_chains" \
-       with points pt 7 ps 0.6 lc rgb "#9ecae1" title "length 0.025-0.4, tagging", \
+       with points pt 7 ps 0.6 lc rgb "#3182bd" title "length 0.025-0.4, tagging", \
      "" using (has("length") && has("no-tagging") ? column("patches_vs_ref") : 1/0):"coverage_minus_chains" \
        with points pt 6 ps 0.6 lc rgb "#fdae6b" title "length 0.025-0.4, no tagging", \
      "" using (has("tau") ? column("patches_vs_ref") : 1/0):"coverage_minus_chains" \
@@ -36,10 +36,11 @@ plot "sweep.csv" using (has("length") && !has("no-tagging") ? column("patches_vs
 
 set title "fitted deviation against patches"
 set ylabel "rms deviation / rms deviation of 'tau 15'"
+set key inside right top
 unset arrow 1
 set logscale y
 plot "sweep.csv" using (has("length") && !has("no-tagging") ? column("patches_vs_ref") : 1/0):"dev_rms_vs_ref" \
-       with points pt 7 ps 0.6 lc rgb "#9ecae1" title "length 0.025-0.4, tagging", \
+       with points pt 7 ps 0.6 lc rgb "#3182bd" title "length 0.025-0.4, tagging", \
      "" using (has("length") && has("no-tagging") ? column("patches_vs_ref") : 1/0):"dev_rms_vs_ref" \
        with points pt 6 ps 0.6 lc rgb "#fdae6b" title "length 0.025-0.4, no tagging", \
      "" using (has("tau") ? column("patches_vs_ref") : 1/0):"dev_rms_vs_ref" \

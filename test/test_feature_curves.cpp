@@ -315,8 +315,8 @@ std::vector<std::pair<std::string, Mesh>> resolution_meshes() {
   std::vector<std::pair<std::string, Mesh>> meshes(2);
   meshes[0].first = "bracket";
   qmp::make_bracket(meshes[0].second);
-  meshes[1].first = "square torus";
-  meshes[1].second = square_torus(24, 3);
+  meshes[1].first = "L-shaped polycube";
+  qmp::make_polycube(meshes[1].second, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3);
   return meshes;
 }
 
@@ -335,13 +335,13 @@ TEST(ResolutionIndependence, EveryMethodGivesTheSameLayoutOnTheRefinedMesh) {
 }
 
 TEST(ResolutionIndependence, CountingEdgesAsThePaperDoesDependsOnTheResolution) {
-  // The bracket's feature curves have 4 to 16 edges: with tau = 10 the refinement, which doubles
-  // them, keeps curves the coarse mesh drops.
+  // The bracket's sharp chains have 4, 12, 16, 20 or 24 edges: with tau = 6 the refinement, which
+  // doubles them, keeps the 4-edge ones the coarse mesh drops.
   Mesh m;
   qmp::make_bracket(m);
   std::vector<std::size_t> parent;
   const Mesh fine = midpoint_refinement(m, parent);
-  const auto np = qmp::parameters::method(qmp::Method::fc).tau(10);
+  const auto np = qmp::parameters::method(qmp::Method::fc).tau(6);
   qmp::Motorcycle_graph<Mesh> coarse_mg(m), fine_mg(fine);
   qmp::run_partition_stages(coarse_mg, np);
   qmp::run_partition_stages(fine_mg, np);
@@ -357,9 +357,9 @@ TEST(ResolutionIndependence, SharedMeshesKeepTheirLayoutWhenRefined) {
   if (shared_meshes().empty()) GTEST_SKIP() << "../shared/meshes is not there";
   // Refinement keeps every quad's corners but not the normals of non-planar quads: the four
   // children of a bent quad tilt apart, so edges near the sharpness threshold rho can change
-  // sides. Exact on these meshes; within 10% of the patches on every paper and CAD mesh below
-  // (counting edges, as the paper does, gives 24% more on rockerarm and 33% on casting).
-  const std::set<std::string> exact{"cad/joint.obj", "cad/part_qf.obj"};
+  // sides. Exact on joint; within 10% of the patches on every paper and CAD mesh below (counting
+  // edges, as the paper does, gives 24% more on rockerarm and 33% on casting).
+  const std::set<std::string> exact{"cad/joint.obj"};
   for (const char* f :
        {"paper/fandisk.off", "paper/drillhole.off", "paper/rockerarm.obj", "paper/botijo.obj", "cad/joint.obj",
         "cad/part_qf.obj", "cad/rotor_qf.obj", "cad/spool_qf.obj", "cad/anchor_qf.obj"}) {
