@@ -10,6 +10,7 @@
 #include <qmp/bspline/fit_watertight.h>
 #include <qmp/generators.h>
 #include <qmp/partition_layout.h>
+#include <qmp/partition_quad_mesh.h>
 #include <qmp/speed_control.h>
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
@@ -381,6 +382,63 @@ TEST(CadWatertight, NoFoldAcrossTheSmoothBoundariesOfPartQf) {
   const auto r = check_watertight(m, labels, model);
   EXPECT_LT(r.max_normal_jump_smooth, 45.0)
       << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
+}
+
+// Both fits of a partition: the paper's surfaces with the continuity measure, and the watertight
+// model, checked like the others.
+void fit_both_ways(const Mesh& m, const std::vector<int>& labels) {
+  ASSERT_TRUE(qmp::check_structured_partition(m, patch_map(m, labels)).valid);
+  const auto layout = qmp::compute_partition_layout(m, patch_map(m, labels));
+  check_layout(m, labels, layout);
+  const auto uniform = qmp::bspline::fit_patches(m, patch_map(m, labels));
+  const auto topology = qmp::bspline::model_topology(m, patch_map(m, labels));
+  const auto u = qmp::bspline::measure_continuity(
+      topology, [&](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& { return uniform[p].surface; },
+      diagonal(m));
+  EXPECT_GT(u.samples, 0u);
+  const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+  check_watertight(m, labels, model);
+}
+
+// A boundary that branches where no patch has a corner: a 4 x 4 grid with a slit from its centre
+// to its right side, the top half one patch, the bottom half another. The centre is a border vertex
+// with four faces, two of each patch; each patch's side runs straight through it, from the edge
+// between the patches onto its own side of the slit. The layout took the two sides for one chain
+// (found from its first edge), with both patches on its border edges: fitting crashed.
+TEST(CadWatertight, BoundaryBranchingAtASlitEnd) {
+  Mesh m;
+  std::map<std::pair<int, int>, Mesh::Vertex_index> below;  // the vertices of the slit's lower side
+  std::vector<Mesh::Vertex_index> v(25);
+  for (int j = 0; j <= 4; ++j)
+    for (int i = 0; i <= 4; ++i) v[j * 5 + i] = m.add_vertex(Point(i, j, 0.1 * i * j));
+  for (int i = 3; i <= 4; ++i) below[{i, 2}] = m.add_vertex(Point(i, 1.7, 0.17 * i));
+  std::vector<int> labels;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      auto at = [&](int a, int b) { return j < 2 && b == 2 && a >= 3 ? below[{a, b}] : v[b * 5 + a]; };
+      ASSERT_NE(m.add_face(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)), Mesh::null_face());
+      labels.push_back(j < 2 ? 0 : 1);
+    }
+  ASSERT_TRUE(is_border(v[2 * 5 + 2], m));
+  fit_both_ways(m, labels);
+  const auto layout = qmp::compute_partition_layout(m, patch_map(m, labels));
+  EXPECT_TRUE(layout.is_junction[v[2 * 5 + 2]]) << "the branching vertex ends the chains";
+  EXPECT_EQ(layout.chains.size(), 9u);  // the inner chain, one on each side of the slit, three per patch
+}
+
+// The casting (shared CAD mesh), method fc with flat path removal without the smoothness
+// criterion: a patch's side ran from an inner boundary onto the border through a border vertex of
+// four faces, where another patch's did the same (the configuration above): the layout's chain
+// went on along the other patch's side, and both fits crashed.
+TEST(CadWatertight, CastingWithoutTheSmoothnessCriterion) {
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  Mesh m;
+  qmp::IO::read_quad_mesh((dir / "cad/casting.obj").string(), m);
+  std::vector<int> labels(num_faces(m));
+  qmp::partition_quad_mesh(m, patch_map(m, labels),
+                           qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true).smoothness(false));
+  fit_both_ways(m, labels);
 }
 
 TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {

@@ -6,11 +6,16 @@
 // qmp/IO/write_layout.h), and what watertight surface fitting needs (qmp/bspline/fit_watertight.h:
 // one curve per chain, shared by the patches on both sides).
 //
-// Definitions. A *junction* is a vertex that is a corner of at least one patch. Every partition
-// boundary edge (between two patches, or on the mesh border) lies on a side of each patch it
-// bounds, and each side runs from corner to corner, so the boundary edges split into *chains*: the
-// maximal runs of boundary edges along a side with no junction inside. A chain is a side of each of
-// its (one or two) patches or a part of it; a side of several chains has T-junctions between them.
+// Definitions. A *junction* is a vertex that is a corner of at least one patch, or where more than
+// two boundary edges meet. Every partition boundary edge (between two patches, or on the mesh
+// border) lies on a side of each patch it bounds, and each side runs from corner to corner, so the
+// boundary edges split into *chains*: the maximal runs of boundary edges along a side with no
+// junction inside. A chain is a side of each of its (one or two) patches or a part of it; a side of
+// several chains has T-junctions between them. Boundaries can branch where no patch has a corner:
+// at a mesh border vertex with four faces, two of one patch and two of another, the side of each
+// runs from their common edge onto the border, each on its own side of the vertex; likewise inside,
+// at a vertex of valence 6 with three patches of two faces each. Such a vertex ends its chains too,
+// so that every chain has the same one or two patches on all its edges.
 #ifndef QMP_PARTITION_LAYOUT_H
 #define QMP_PARTITION_LAYOUT_H
 
@@ -82,6 +87,17 @@ Partition_layout<FaceGraph> compute_partition_layout(const FaceGraph& g, FacePat
   for (const Patch_grid<FaceGraph>& pg : layout.grids)
     for (auto v : {pg.vertex(0, 0), pg.vertex(pg.cols, 0), pg.vertex(pg.cols, pg.rows), pg.vertex(0, pg.rows)})
       layout.is_junction[index(v)] = true;
+  // Branching boundaries without a corner.
+  std::vector<int> boundary_edges(num_vertices(g), 0);
+  for (auto e : edges(g)) {
+    const auto h = halfedge(e, g);
+    if (CGAL::is_border(e, g) || get(face_patch, face(h, g)) != get(face_patch, face(opposite(h, g), g))) {
+      ++boundary_edges[index(source(h, g))];
+      ++boundary_edges[index(target(h, g))];
+    }
+  }
+  for (std::size_t i = 0; i < boundary_edges.size(); ++i)
+    if (boundary_edges[i] > 2) layout.is_junction[i] = true;
 
   // A chain is found from either of its directed first edges.
   std::map<std::pair<std::size_t, std::size_t>, std::pair<std::size_t, bool>> chain_of;

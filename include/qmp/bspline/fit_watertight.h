@@ -69,6 +69,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -132,9 +133,18 @@ Watertight_model model_topology(const FaceGraph& g, const Partition_layout<FaceG
     mc.left_patch = c.left_patch;
     mc.right_patch = c.right_patch;
     std::size_t sharp = 0;
-    if (!c.on_border()) {
-      for (std::size_t k = 0; k + 1 < c.vertices.size(); ++k) {
-        const auto h = halfedge(vertex_of[c.vertices[k]], vertex_of[c.vertices[k + 1]], g).first;
+    for (std::size_t k = 0; k + 1 < c.vertices.size(); ++k) {
+      const auto found = halfedge(vertex_of[c.vertices[k]], vertex_of[c.vertices[k + 1]], g);
+      // The layout's chains run along mesh edges, with the same patches on all of them.
+      if (!found.second || CGAL::is_border(edge(found.first, g), g) != c.on_border()) {
+        std::ostringstream out;
+        out << "the boundary chain between patches " << c.left_patch << " and " << c.right_patch
+            << (found.second ? " changes its patches at vertex " : " leaves the mesh edges at vertex ")
+            << c.vertices[k];
+        throw Partition_failure(out.str());
+      }
+      if (!c.on_border()) {
+        const auto h = found.first;
         const Point_3& n1 = face_normal[get(fim, face(h, g))];
         const Point_3& n2 = face_normal[get(fim, face(opposite(h, g), g))];
         if (n1.dot(n2) < cos_bound * n1.norm() * n2.norm()) ++sharp;
