@@ -436,7 +436,7 @@ TEST(CadWatertight, CastingWithoutTheSmoothnessCriterion) {
   Mesh m;
   qmp::IO::read_quad_mesh((dir / "cad/casting.obj").string(), m);
   std::vector<int> labels(num_faces(m));
-  qmp::partition_quad_mesh(m, patch_map(m, labels),
+  qmp::partition_quad_mesh(m, boost::make_iterator_property_map(labels.begin(), get(CGAL::face_index, m)),
                            qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true).smoothness(false));
   fit_both_ways(m, labels);
 }
