@@ -128,6 +128,19 @@ bool uses_own_indices(const FaceGraph& g, VertexIndexMap, FaceIndexMap, Halfedge
     return false;
 }
 
+/// Completes a topology whose `next`, `target` and `face` are set: one outgoing halfedge per vertex
+/// (the first by number) and the border flags.
+inline void set_vertex_links(Quad_topology& t) {
+  for (int h = 0; h < t.number_of_halfedges(); ++h) {
+    const int s = t.target[h ^ 1];
+    if (t.out[s] == Quad_topology::null) t.out[s] = h;
+    if (t.face[h] == Quad_topology::null) {
+      t.on_border[t.target[h]] = 1;
+      t.on_border[s] = 1;
+    }
+  }
+}
+
 /// `build_quad_topology()` of a mesh for which `uses_own_indices()`, read from its arrays.
 template <typename SurfaceMesh>
 Quad_topology surface_mesh_topology(const SurfaceMesh& g) {
@@ -157,14 +170,7 @@ Quad_topology surface_mesh_topology(const SurfaceMesh& g) {
     }
     ++t.valence[v];
   }
-  for (int h = 0; h < static_cast<int>(nh); ++h) {
-    const int s = t.target[h ^ 1];
-    if (t.out[s] == Quad_topology::null) t.out[s] = h;
-    if (t.face[h] == Quad_topology::null) {
-      t.on_border[t.target[h]] = 1;
-      t.on_border[s] = 1;
-    }
-  }
+  set_vertex_links(t);
   return t;
 }
 
@@ -217,14 +223,7 @@ Quad_topology build_quad_topology(
     }
     ++t.valence[v];  // each edge counted once at each end, through the halfedge pointing there
   }
-  for (int h = 0; h < 2 * static_cast<int>(ne); ++h) {
-    const int s = t.target[h ^ 1];
-    if (t.out[s] == Quad_topology::null) t.out[s] = h;
-    if (t.face[h] == Quad_topology::null) {
-      t.on_border[t.target[h]] = 1;
-      t.on_border[s] = 1;
-    }
-  }
+  set_vertex_links(t);
   return t;
 }
 
