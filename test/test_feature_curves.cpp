@@ -312,11 +312,16 @@ Layout partition_layout_of(const Mesh& m, const NamedParameters& np) {
 }
 
 std::vector<std::pair<std::string, Mesh>> resolution_meshes() {
-  std::vector<std::pair<std::string, Mesh>> meshes(2);
+  std::vector<std::pair<std::string, Mesh>> meshes(3);
   meshes[0].first = "bracket";
   qmp::make_bracket(meshes[0].second);
   meshes[1].first = "L-shaped polycube";
   qmp::make_polycube(meshes[1].second, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, 3);
+  // No extraordinary vertex: the cut rule places both paths (a line across, then its parallel
+  // farthest from it). Not on a torus: its first cut, a loop, leaves an annulus whose cuts are the
+  // greedy candidates, tried in the order of the faces.
+  meshes[2].first = "open cylinder";
+  qmp::make_cylinder(meshes[2].second, 15, 5);
   return meshes;
 }
 

@@ -318,7 +318,11 @@ class Motorcycle_graph {
       const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points_[a], points_[b]);
       return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
     };
-    const std::size_t added = internal::cut_non_disk_regions(topology_, state_, Seed_order{this}, vertex_less);
+    auto farther = [this, &vertex_less](int origin, int a, int b) {  // a farther from origin than b
+      const CGAL::Comparison_result c = traits_.compare_distance_3_object()(points_[origin], points_[a], points_[b]);
+      return c != CGAL::EQUAL ? c == CGAL::LARGER : vertex_less(a, b);
+    };
+    const std::size_t added = internal::cut_non_disk_regions(topology_, state_, Seed_order{this}, vertex_less, farther);
     drop_empty_paths();
     return added;
   }

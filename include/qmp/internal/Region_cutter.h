@@ -100,10 +100,66 @@ struct Region_cutter {
     return result;
   }
 
-  // Traces the cut (v, h) and keeps it if it lowers the defect of the region `faces`.
+  // The line that halves a region touching itself along a seam: a path with the region on both
+  // sides, which the first line across an annulus leaves. Tried before the greedy candidates: from
+  // the seam, a straight line runs round the region, and the line parallel to the seam through its
+  // vertex farthest from the seam makes two disks of about the same size. The greedy order would
+  // find, after trying the lines through every seam vertex (each leaves two regions touching
+  // themselves, so about twice the seam's length of floods of the whole region), a line one quad
+  // beside the seam: a strip of width one at every resolution. The seam vertex is the first by
+  // `vertex_less` among those where the seam goes straight through a regular vertex; the farthest
+  // vertex is by `farther(origin, a, b)` (distance to origin, ties by `vertex_less`). Both are
+  // vertices of the coarse mesh on a midpoint refinement (a refinement adds points on the edges,
+  // and neither the smallest point of a polyline nor the farthest one lies inside a segment), so
+  // the cut is at the same place. False if there is no such seam.
+  template <typename VertexLess, typename VertexFarther>
+  bool seam_halving_cut(const std::vector<int>& faces, const VertexLess& vertex_less, const VertexFarther& farther,
+                        std::pair<int, int>& cut) {
+    Analysis_scratch& scratch = checker.scratch();
+    scratch.reset(m);
+    for (int f : faces) scratch.face_stamp[f] = scratch.stamp;
+    auto seam_edge = [&](int h) {  // separates two faces of the region
+      const int o = h ^ 1;
+      return separates_edge(h >> 1) && m.face[h] != Quad_topology::null && m.face[o] != Quad_topology::null &&
+             scratch.face_stamp[m.face[h]] == scratch.stamp && scratch.face_stamp[m.face[o]] == scratch.stamp;
+    };
+    int seam_vertex = Quad_topology::null, into_region = Quad_topology::null;
+    for (int f : faces) {
+      int h = m.face_halfedge[f];
+      for (int k = 0; k < 4; ++k, h = m.next[h]) {
+        const int v = m.target[h];
+        if (!seam_edge(h) || !m.is_regular_interior(v)) continue;
+        if (seam_vertex != Quad_topology::null && !vertex_less(v, seam_vertex)) continue;
+        const int ahead = m.straight(h), side = m.next_around_source(ahead), other = m.next_around_source(h ^ 1);
+        if (!seam_edge(ahead) || separates_edge(side >> 1) || separates_edge(other >> 1)) continue;
+        seam_vertex = v;
+        into_region = vertex_less(m.target[side], m.target[other]) ? side : other;
+      }
+    }
+    if (seam_vertex == Quad_topology::null) return false;
+    // Straight on through untraced regular vertices (whose edges are all inside the region) until
+    // the line meets a path or the border: across the seam's far side, or a boundary of the region.
+    std::vector<int> walk;  // the halfedges that arrive at the untraced vertices
+    for (int h = into_region;; h = m.straight(h)) {
+      const int w = m.target[h];
+      if (state.is_traced(w) || !m.is_regular_interior(w)) break;
+      walk.push_back(h);
+      if (walk.size() > 2 * faces.size()) return false;  // a closed line: not a region with a seam
+    }
+    if (walk.empty()) return false;
+    int arrive = walk.front();
+    for (int h : walk)
+      if (farther(seam_vertex, m.target[h], m.target[arrive])) arrive = h;
+    const int ahead = m.straight(arrive), left = m.next_around_source(ahead), right = m.next_around_source(arrive ^ 1);
+    cut = {m.target[arrive], vertex_less(m.target[left], m.target[right]) ? left : right};
+    return true;
+  }
+
+  // Traces the cut (v, h) and keeps it if it lowers the defect of the region `faces`; then `parts`
+  // are the regions it leaves and `part_shapes` their shapes.
   template <typename SeedOrder>
   bool try_cut(int v, int h, const SeedOrder& prefer, long long defect, const std::vector<int>& faces,
-               std::vector<std::vector<int>>& parts) {
+               std::vector<std::vector<int>>& parts, std::vector<Region_shape>& part_shapes) {
     state.begin_changes();
     {
       Tracing_engine<Constant_speed, SeedOrder> engine(m, state, Constant_speed(), prefer);
@@ -118,8 +174,13 @@ struct Region_cutter {
       engine.run();
     }
     parts = checker.split(faces);
+    part_shapes.clear();
     long long new_defect = 0;
-    for (const std::vector<int>& part : parts) new_defect += shape(part).defect();
+    for (const std::vector<int>& part : parts) {
+      part_shapes.push_back(shape(part));
+      new_defect += part_shapes.back().defect();
+      if (new_defect >= defect) break;  // already no better: the other parts need no analysis
+    }
     if (new_defect < defect) {
       state.commit_changes();
       return true;
@@ -229,9 +290,9 @@ inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Reg
 /// Cuts every region of the current paths that is not an m x n grid disk. `prefer` orders paths
 /// for head-on meetings (see `Tracing_engine`), `vertex_less` orders vertices canonically.
 /// Returns the number of cut paths added. \throws Partition_failure if a region cannot be cut.
-template <typename SeedOrder, typename VertexLess>
+template <typename SeedOrder, typename VertexLess, typename VertexFarther>
 std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, const SeedOrder& prefer,
-                                 const VertexLess& vertex_less) {
+                                 const VertexLess& vertex_less, const VertexFarther& farther) {
   Region_cutter cutter(m, state);
   const std::size_t paths_before = state.paths.size();
   std::vector<std::vector<int>> regions;
@@ -242,29 +303,38 @@ std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, c
     regions.assign(n, std::vector<int>());
     for (int f = 0; f < m.number_of_faces(); ++f) regions[label[f]].push_back(f);
   }
-  std::vector<std::vector<int>> work;
-  for (std::vector<int>& r : regions)
-    if (cutter.shape(r).defect() > 0) work.push_back(std::move(r));
+  // The regions still to cut, with their defects (each region is analysed once).
+  std::vector<std::pair<std::vector<int>, Region_shape>> work;
+  for (std::vector<int>& r : regions) {
+    const Region_shape shape = cutter.shape(r);
+    if (shape.defect() > 0) work.emplace_back(std::move(r), shape);
+  }
+  std::vector<std::vector<int>> parts;
+  std::vector<Region_shape> part_shapes;
   while (!work.empty()) {
-    std::vector<int> faces = std::move(work.back());
+    const std::vector<int> faces = std::move(work.back().first);
+    const Region_shape before = work.back().second;
     work.pop_back();
-    const Region_shape before = cutter.shape(faces);
-    bool done = false;
-    std::vector<std::vector<int>> parts;
-    for (const std::pair<int, int>& c : cutter.candidates(faces, vertex_less)) {
-      if (cutter.try_cut(c.first, c.second, prefer, before.defect(), faces, parts)) {
-        done = true;
-        break;
-      }
-    }
+    auto cut = [&](const std::pair<int, int>& c) {
+      return cutter.try_cut(c.first, c.second, prefer, before.defect(), faces, parts, part_shapes);
+    };
+    std::pair<int, int> halving;
+    bool done = before.pinches > 0 && before.topological_defect() == 0 && before.irregular == 0 &&
+                cutter.seam_halving_cut(faces, vertex_less, farther, halving) && cut(halving);
+    if (!done)
+      for (const std::pair<int, int>& c : cutter.candidates(faces, vertex_less))
+        if (cut(c)) {
+          done = true;
+          break;
+        }
     if (!done) {
       std::ostringstream out;
       out << "cannot cut the region of face " << faces.front() << " (" << faces.size() << " faces) into grid disks: it "
           << before.describe();
       throw Partition_failure(out.str());
     }
-    for (std::vector<int>& part : parts)
-      if (cutter.shape(part).defect() > 0) work.push_back(std::move(part));
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      if (part_shapes[i].defect() > 0) work.emplace_back(std::move(parts[i]), part_shapes[i]);
   }
   return state.paths.size() - paths_before;
 }
