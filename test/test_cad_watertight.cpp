@@ -23,6 +23,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #ifdef QMP_WITH_OCCT
 #include <qmp/bspline/step_export.h>
@@ -370,8 +371,8 @@ INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
 // grid vertices: a 173-degree normal jump across a smooth boundary. Smooth boundaries have a
 // dihedral angle below the feature angle (23 degrees) on most of their edges, so the two surfaces'
 // normals differ by a few degrees there (mean 0.5 degrees); 45 degrees is far above that and far
-// below a fold's 150-180. (Method fc, the issue's; with mcg, part_qf still folds at a reflex
-// corner quad, see benchmark/README.md.)
+// below a fold's 150-180. (Method fc, the issue's; the folds of mcg at flat corner quads are the
+// next test's.)
 TEST(CadWatertight, NoFoldAcrossTheSmoothBoundariesOfPartQf) {
   const fs::path dir = shared_meshes();
   if (dir.empty()) GTEST_SKIP() << "no shared meshes";
@@ -388,6 +389,34 @@ TEST(CadWatertight, NoFoldAcrossTheSmoothBoundariesOfPartQf) {
   const auto r = check_watertight(m, labels, model);
   EXPECT_LT(r.max_normal_jump_smooth, 45.0)
       << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
+}
+
+// Issue 12, flat corner quads: a patch corner whose quad has an angle near 180 degrees at the
+// side's second vertex (on spool_qf sc its angles are 13, 179, 25 and 144 degrees), so that the
+// side's first edge runs a few degrees from the adjacent side. The cross-boundary derivative stayed
+// along the adjacent side over that edge while the side's curve turned across it: a normal jump of
+// 178 degrees (part_qf mcg) and 167 degrees (spool_qf sc) inside the edge, 32 and 41 degrees now
+// that such cells get knots and their cross derivative follows the curve
+// (`internal::unfold_sides()`). `check_watertight()` checks that the interpolation, the shared
+// curves and G1 at the vertices are kept.
+TEST(CadWatertight, NoFoldAtTheFlatCornerQuadsOfPartQfAndSpoolQf) {
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  const std::pair<const char*, qmp::Method> cases[] = {{"cad/part_qf.obj", qmp::Method::mcg},
+                                                       {"cad/spool_qf.obj", qmp::Method::sc}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.first);
+    Mesh m;
+    qmp::IO::read_quad_mesh((dir / c.first).string(), m);
+    qmp::Motorcycle_graph<Mesh> mg(m);
+    qmp::run_partition_stages(mg, qmp::parameters::method(c.second));
+    std::vector<int> labels;
+    mg.patch_labels(labels);
+    const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
+    const auto r = check_watertight(m, labels, model);
+    EXPECT_LT(r.max_normal_jump_smooth, 60.0)
+        << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
+  }
 }
 
 // Both fits of a partition: the paper's surfaces with the continuity measure, and the watertight

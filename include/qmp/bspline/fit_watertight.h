@@ -48,9 +48,31 @@
 //     every corner there turns by 30 to 150 degrees (one common shift of the corner angles between
 //     the tangents that stay: feature and border chains; a patch whose side runs through a
 //     T-junction may bend there by up to 15 degrees), unless a tangent would turn by over 90
-//     degrees (its curve would hook within its end edge). The chain curves are built after that, so
-//     both patches of a chain still share its curve. Not all folds go away: a reflex corner quad
-//     still folds the surface that interpolates its fourth vertex (recorded in benchmark/README.md).
+//     degrees (its curve would hook within its end edge). A corner already inverted (its turn over
+//     180 degrees where the turns around the junction add up to more than one turn) is counted as
+//     the negative turn it is, so that the bounds turn it back; and between two fixed ends (a
+//     feature curve through the junction) the corners turn in the plane of their own corner quads,
+//     not in the junction's mean plane, which lies between the two sides of the feature and left
+//     such corners inverted. Where even that would turn a tangent by over 90 degrees, the corners
+//     may get thinner (down to 5 degrees). The chain curves are built after that, so both patches
+//     of a chain still share its curve.
+//  7. No folds within a cell of a side (`unfold_sides()`). The normal along a side depends only on
+//     the chain's curve (S_u, for a bottom side) and on the cross derivative there (S_v, the spline
+//     through the side's cross tangents, with the adjacent chains' tangents at its ends): no inner
+//     control point enters it. Where the corner quad is flat (its angle at the side's second vertex
+//     near 180 degrees: 13, 179, 25, 144 on spool_qf), the side's first edge runs a few degrees
+//     from the adjacent side, S_v stays near that side over the edge, and the curve's component
+//     across it, at least 30 degrees' worth at both ends (step 6), must average the chord's few
+//     degrees: it changes sign inside the edge, and the surface folds there. Such a cell gets five
+//     knots, and five across in the cell next to the side (the surface does not change; the change
+//     below then stays in a strip a sixth of a quad wide, and so does the deviation), and the poles of the cross row
+//     that belong to the basis functions living in that cell alone are set by least squares so that S_v follows the
+//     curve: the interpolation, in the frame that turns with the curve, of its values at the cell's two vertices. Those
+//     basis functions vanish at the grid parameters, and the side rows and the columns next to the other sides are not
+//     touched: the grid points, the chain curves, the cross tangents at every vertex (G1 there) and the adjacent sides'
+//     cross derivatives stay. Left: folds at a junction itself (a corner whose chains leave in nearly the same
+//     direction, or between feature chains a few degrees apart) and at the mesh's own inverted quads, which any
+//     interpolant folds over (recorded in benchmark/README.md).
 #ifndef QMP_BSPLINE_FIT_WATERTIGHT_H
 #define QMP_BSPLINE_FIT_WATERTIGHT_H
 
@@ -221,6 +243,209 @@ bool straight_continuation(const FaceGraph& g, typename boost::graph_traits<Face
   const auto h2 = opposite(next(h, g), g);
   w0 = source(opposite(next(h2, g), g), g);
   return true;
+}
+
+// Knot insertion (Boehm) into a cubic with knots `knots` and control points `line`: the curve does
+// not change; it gets one more control point.
+inline void insert_knot(std::vector<double>& knots, std::vector<Point_3>& line, double t) {
+  const int k = find_span(knots, t);  // knots[k] <= t < knots[k + 1]
+  std::vector<Point_3> out;
+  out.reserve(line.size() + 1);
+  for (int i = 0; i <= k - 3; ++i) out.push_back(line[i]);
+  for (int i = k - 2; i <= k; ++i) {
+    const double alpha = (t - knots[i]) / (knots[i + 3] - knots[i]);
+    out.push_back(alpha * line[i] + (1 - alpha) * line[i - 1]);
+  }
+  for (int i = k; i < static_cast<int>(line.size()); ++i) out.push_back(line[i]);
+  line = std::move(out);
+  knots.insert(knots.begin() + k + 1, t);
+}
+
+// The surface `s` with the knots `ts` inserted along u (`along_u`) or v: the same surface.
+inline Bspline_surface refined(const Bspline_surface& s, const std::vector<double>& ts, bool along_u) {
+  std::vector<double> ku = s.knots_u(), kv = s.knots_v();
+  const int pu = s.poles_u(), pv = s.poles_v();
+  std::vector<std::vector<Point_3>> lines(along_u ? pv : pu);
+  for (std::size_t l = 0; l < lines.size(); ++l)
+    for (int i = 0; i < (along_u ? pu : pv); ++i)
+      lines[l].push_back(along_u ? s.pole(i, static_cast<int>(l)) : s.pole(static_cast<int>(l), i));
+  std::vector<double>& k = along_u ? ku : kv;
+  for (double t : ts) {
+    for (auto& line : lines) {
+      std::vector<double> copy = k;
+      insert_knot(copy, line, t);
+    }
+    k.insert(k.begin() + find_span(k, t) + 1, t);
+  }
+  const int nu = static_cast<int>(ku.size()) - 4, nv = static_cast<int>(kv.size()) - 4;
+  std::vector<Point_3> poles(static_cast<std::size_t>(nu) * nv);
+  for (int b = 0; b < nv; ++b)
+    for (int a = 0; a < nu; ++a) poles[static_cast<std::size_t>(b) * nu + a] = along_u ? lines[b][a] : lines[a][b];
+  return Bspline_surface(std::move(ku), std::move(kv), std::move(poles));
+}
+
+// Knots added in a side cell that folds (`unfold_sides()`), evenly inside it: enough for basis
+// functions that live inside the cell alone (zero at both its grid parameters), three in an
+// inner cell.
+constexpr int unfold_knots = 5;
+// A side cell folds where the surface's normal leaves the normals at the cell's two grid vertices
+// (interpolated) by more than this.
+constexpr double unfold_angle = 0.5235987755982988;  // 30 degrees
+
+// Side `side` of `s` at parameter t along it: the derivative along the side and the one across.
+inline void side_derivatives(const Bspline_surface& s, int side, double t, Point_3& along, Point_3& across) {
+  const double u = side % 2 == 0 ? t : side == 1 ? s.spans_u() : 0.0;
+  const double v = side % 2 == 1 ? t : side == 2 ? s.spans_v() : 0.0;
+  const auto d = s.evaluate(u, v, 1);
+  along = side % 2 == 0 ? d.du : d.dv;
+  across = side % 2 == 0 ? d.dv : d.du;
+}
+
+// The unit normal of the side cell at t, as the normal du x dv.
+inline Point_3 side_normal(int side, const Point_3& along, const Point_3& across) {
+  const Point_3 n = side % 2 == 0 ? along.cross(across) : across.cross(along);
+  return n.norm() > 0 ? Point_3(n.normalized()) : n;
+}
+
+// Removes the folds between the grid vertices of the sides of `s`. The normal along a side is
+// that of the side's curve and of the cross-boundary derivative there, which interpolates the
+// cross tangents at the side's vertices; where the curve turns within a cell faster than that
+// spline (a flat or reflex corner quad, whose first edge runs nearly along the adjacent side, or
+// a curve turned at a junction), the two become parallel and the surface turns over. In such a
+// cell, knots are inserted, along the side and across in the cell next to it (the surface does
+// not change), and the control points of the cross row
+// (the second row from the side) that belong to basis functions living inside the cell alone are
+// set, by least squares, so that the cross derivative follows the interpolation of its values at
+// the cell's ends in the frame that moves with the curve (along it, across it, along the normal
+// interpolated between the ends). The grid vertices, the side curves and the cross tangents at
+// every grid vertex stay as they were (those basis functions vanish there, and the rows and
+// columns of the sides and their neighbours in the other direction are not touched).
+inline Bspline_surface unfold_sides(const Bspline_surface& s0) {
+  struct Cell {
+    int side, cell;
+  };
+  const double cos_bound = std::cos(unfold_angle);
+  const int samples = 16;
+  std::vector<Cell> folded;
+  std::vector<int> cells_u, cells_v;
+  auto ends = [&](const Bspline_surface& s, int side, int k, Point_3 a[2], Point_3 c[2], Point_3 n[2]) {
+    const double eps = 1e-9;
+    side_derivatives(s, side, k, a[0], c[0]);
+    side_derivatives(s, side, k + 1 - eps, a[1], c[1]);  // the left limit at a junction
+    for (int e = 0; e < 2; ++e) n[e] = side_normal(side, a[e], c[e]);
+    return n[0].norm() > 0 && n[1].norm() > 0 && n[0].dot(n[1]) > 0;
+  };
+  auto mean_normal = [](const Point_3 n[2], double lambda) {
+    const Point_3 m = (1 - lambda) * n[0] + lambda * n[1];
+    return Point_3(m.normalized());
+  };
+  for (int side = 0; side < 4; ++side) {
+    const int length = side % 2 == 0 ? s0.spans_u() : s0.spans_v();
+    for (int k = 0; k < length; ++k) {
+      Point_3 a[2], c[2], n[2];
+      if (!ends(s0, side, k, a, c, n)) continue;
+      bool folds = false;
+      for (int q = 1; q < samples && !folds; ++q) {
+        const double lambda = static_cast<double>(q) / samples;
+        Point_3 along, across;
+        side_derivatives(s0, side, k + lambda, along, across);
+        folds = !(side_normal(side, along, across).dot(mean_normal(n, lambda)) > cos_bound);
+      }
+      if (!folds) continue;
+      folded.push_back({side, k});
+      (side % 2 == 0 ? cells_u : cells_v).push_back(k);
+      // Knots across too, in the cell next to the side: the cross row's basis function then
+      // lives in a thin strip along the side, and the surface changes only there.
+      if (side == 0 || side == 2) cells_v.push_back(side == 0 ? 0 : s0.spans_v() - 1);
+      if (side == 1 || side == 3) cells_u.push_back(side == 3 ? 0 : s0.spans_u() - 1);
+    }
+  }
+  if (folded.empty()) return s0;
+  Bspline_surface s = s0;
+  for (int dir = 0; dir < 2; ++dir) {
+    std::vector<int>& cells = dir == 0 ? cells_u : cells_v;
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    std::vector<double> ts;
+    for (int k : cells)
+      for (int r = 1; r <= unfold_knots; ++r) ts.push_back(k + static_cast<double>(r) / (unfold_knots + 1));
+    if (!ts.empty()) s = refined(s, ts, dir == 0);
+  }
+  std::vector<Point_3> poles = s.poles();
+  const int pu = s.poles_u(), pv = s.poles_v();
+  for (const Cell& f : folded) {
+    const bool u_side = f.side % 2 == 0;
+    const std::vector<double>& along_knots = u_side ? s.knots_u() : s.knots_v();
+    const std::vector<double>& across_knots = u_side ? s.knots_v() : s.knots_u();
+    const int along_poles = u_side ? pu : pv, across_poles = u_side ? pv : pu;
+    // The basis functions along the side that live inside the cell, away from the columns that
+    // carry the adjacent sides and their cross derivatives.
+    std::vector<int> bumps;
+    for (int i = 2; i + 2 < along_poles; ++i)
+      if (along_knots[i] >= f.cell && along_knots[i + 4] <= f.cell + 1) bumps.push_back(i);
+    if (bumps.empty()) continue;
+    // The cross row and the derivative of its basis function at the side.
+    const bool at_start = f.side == 0 || f.side == 3;
+    const int row = at_start ? 1 : across_poles - 2;
+    double d[3][4];
+    const double at = at_start ? 0.0 : across_knots.back();
+    const int span = find_span(across_knots, at, !at_start);
+    basis_derivatives(across_knots, span, at, 1, d);
+    const double factor = d[1][row - (span - 3)];
+    Point_3 a[2], c[2], n[2];
+    if (!ends(s, f.side, f.cell, a, c, n)) continue;
+    // The cross derivative at the ends, in the frame (along, across, normal).
+    auto frame = [&](const Point_3& along, const Point_3& normal, Point_3& t, Point_3& w, Point_3& nn) {
+      t = along.normalized();
+      nn = project_out(normal, t);
+      if (!(nn.norm() > 0)) return false;
+      nn.normalize();
+      w = u_side ? nn.cross(t) : t.cross(nn);
+      return true;
+    };
+    double coef[2][3];
+    bool ok = a[0].norm() > 0 && a[1].norm() > 0;
+    for (int e = 0; e < 2 && ok; ++e) {
+      Point_3 t = Point_3::Zero(), w = Point_3::Zero(), nn = Point_3::Zero();
+      ok = frame(a[e], n[e], t, w, nn);
+      coef[e][0] = c[e].dot(t), coef[e][1] = c[e].dot(w), coef[e][2] = c[e].dot(nn);
+      ok = ok && coef[e][1] > 0;
+    }
+    if (!ok) continue;
+    const int nb = static_cast<int>(bumps.size());
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(samples - 1 + nb, nb);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(samples - 1 + nb, 3);
+    for (int q = 1; q < samples && ok; ++q) {
+      const double lambda = static_cast<double>(q) / samples, t_along = f.cell + lambda;
+      Point_3 along, across, t = Point_3::Zero(), w = Point_3::Zero(), nn = Point_3::Zero();
+      side_derivatives(s, f.side, t_along, along, across);
+      ok = along.norm() > 0 && frame(along, mean_normal(n, lambda), t, w, nn);
+      if (!ok) break;
+      const Point_3 target = ((1 - lambda) * coef[0][0] + lambda * coef[1][0]) * t +
+                             ((1 - lambda) * coef[0][1] + lambda * coef[1][1]) * w +
+                             ((1 - lambda) * coef[0][2] + lambda * coef[1][2]) * nn;
+      double e[3][4];
+      const int sp = find_span(along_knots, t_along);
+      basis_derivatives(along_knots, sp, t_along, 0, e);
+      for (int j = 0; j < 4; ++j) {
+        const auto it = std::find(bumps.begin(), bumps.end(), sp - 3 + j);
+        if (it != bumps.end()) m(q - 1, it - bumps.begin()) = factor * e[0][j];
+      }
+      rhs.row(q - 1) = (target - across).transpose();
+    }
+    if (!ok) continue;
+    // A little damping, for cells where the bumps are nearly dependent at the samples.
+    const double damping = 1e-3 * m.norm() / std::sqrt(static_cast<double>(nb));
+    for (int k = 0; k < nb; ++k) m(samples - 1 + k, k) = damping;
+    const Eigen::MatrixXd delta = m.colPivHouseholderQr().solve(rhs);
+    for (int k = 0; k < nb; ++k) {
+      const int i = bumps[k];
+      const std::size_t index =
+          u_side ? static_cast<std::size_t>(row) * pu + i : static_cast<std::size_t>(i) * pu + row;
+      poles[index] += delta.row(k).transpose();
+    }
+  }
+  return Bspline_surface(s.knots_u(), s.knots_v(), std::move(poles));
 }
 
 }  // namespace internal
@@ -420,7 +645,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
       const Point_3 tu = eu.sign * *eu.d, tv = ev.sign * *ev.d, nq = corner_normal(c, v);
       return !(tu.cross(tv).dot(nq) >= std::sin(internal::min_cross_angle) * 0.999 * tu.norm() * tv.norm());
     };
-    const double lo = internal::min_cross_angle, hi = boost::math::constants::pi<double>() - lo;
+    const double lo = internal::min_cross_angle;
     const double max_corner_turn = boost::math::constants::pi<double>() / 2;
     for (const auto& entry : corners_at) {
       const std::size_t v = entry.first;
@@ -483,23 +708,35 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
           const Point_3 d = e.sign * *e.d;
           phi.push_back(std::atan2(d.dot(e2), d.dot(e1)));
         }
-        std::vector<double> gap, gap_lo, gap_hi;
+        std::vector<double> gap;
         double total = 0;
         for (std::size_t i = 0; i < run.size(); ++i) {
           const double to = closed && i + 1 == run.size() ? phi[0] : phi[i + 1];
           gap.push_back(std::fmod(to - phi[i] + 2 * two_pi, two_pi));
-          gap_lo.push_back(lo), gap_hi.push_back(hi);
           total += gap.back();
         }
         auto free_end = [&](const End_ref& e) {
           return !model.chains[e.chain].feature && !model.chains[e.chain].on_border();
         };
-        if (!closed && !CGAL::is_border(vertex_of[v], g) && free_end(ends.front()) && free_end(ends.back()) &&
-            ends.front().d != ends.back().d && total < two_pi) {
+        const bool t_junction = !closed && !CGAL::is_border(vertex_of[v], g) && ends.front().d != ends.back().d &&
+                                (free_end(ends.front()) || free_end(ends.back()));
+        {
+          // An inverted corner (u x v against the normal, its side tangents swapped) shows as a
+          // turn of over pi: taken as the negative turn that it is, largest first, until the
+          // turns around v make at most one turn. The bounds then turn it back.
+          std::vector<std::size_t> order(gap.size());
+          for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+          std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gap[a] > gap[b]; });
+          for (std::size_t i : order) {
+            if (total < two_pi + (closed ? 1e-6 : 0.0) || gap[i] <= 0.5 * two_pi) break;
+            gap[i] -= two_pi;
+            total -= two_pi;
+          }
+        }
+        if (t_junction && total < two_pi) {
           // A T-junction: the patch whose side runs through v closes the turn, its side may bend
           // there by half the angle limit.
           gap.push_back(two_pi - total);
-          gap_lo.push_back(lo), gap_hi.push_back(0.5 * two_pi + 0.5 * lo);
           total = two_pi;
           closed = true;
         }
@@ -512,59 +749,115 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
         std::size_t start = 0;
         while (start < ends.size() && !fixed[start]) ++start;
         if (start == ends.size()) start = 0;  // all free: keep the first end's direction
-        const std::size_t g_count = gap.size();
-        std::vector<double> new_gap = gap;
+        const std::size_t g_count = gap.size(), e_count = ends.size();
+        std::size_t fixed_count = 0;
+        for (char f : fixed) fixed_count += f ? 1 : 0;
+        // Between two fixed ends (a feature curve through v, the border) the corners lie on one
+        // side of it: they turn in the plane of their own corner quads, not in the junction's
+        // mean plane, which is far from both sides of a sharp feature (their tangents turned in
+        // it leave the corners inverted in their own planes).
+        const bool local = fixed_count >= 2;
         for (std::size_t i0 = 0; i0 < g_count;) {
           // The gaps from fixed end (start + i0) to the next fixed end.
           std::size_t i1 = i0 + 1;
-          while (i1 < g_count && !fixed[(start + i1) % ends.size()]) ++i1;
+          while (i1 < g_count && !fixed[(start + i1) % e_count]) ++i1;
           if (!closed && start + i1 > g_count) break;
-          double sum = 0, sum_lo = 0, sum_hi = 0;
-          for (std::size_t i = i0; i < i1; ++i) {
-            const std::size_t q = (start + i) % g_count;
-            sum += gap[q], sum_lo += gap_lo[q], sum_hi += gap_hi[q];
-          }
-          auto shifted = [&](double lambda, std::size_t q) {
-            return std::min(gap_hi[q], std::max(gap_lo[q], gap[q] + lambda));
-          };
-          double lambda = 0;
-          if (sum_lo <= sum && sum <= sum_hi) {
-            double a = -two_pi, b = two_pi;
-            for (int it = 0; it < 100; ++it) {
-              double r = 0;
-              for (std::size_t i = i0; i < i1; ++i) r += shifted(0.5 * (a + b), (start + i) % g_count);
-              (r < sum ? a : b) = 0.5 * (a + b);
-            }
-            lambda = 0.5 * (a + b);
-          }
-          const double rest = sum < sum_lo ? (sum - sum_lo) / (i1 - i0) : sum > sum_hi ? (sum - sum_hi) / (i1 - i0) : 0;
-          for (std::size_t i = i0; i < i1; ++i) {
-            const std::size_t q = (start + i) % g_count;
-            new_gap[q] = sum < sum_lo ? gap_lo[q] + rest : sum > sum_hi ? gap_hi[q] + rest : shifted(lambda, q);
-          }
+          const std::size_t first_gap = i0;
           i0 = i1;
-        }
-        // A tangent turned far from its chain's chord makes the curve hook within its end edge:
-        // then the junction is left as it was.
-        std::vector<double> new_phi(ends.size(), phi[start]);
-        bool moderate = true;
-        for (std::size_t i = 1; i < ends.size(); ++i) {
-          const std::size_t e = (start + i) % ends.size();
-          new_phi[e] = new_phi[(start + i - 1) % ends.size()] + new_gap[(start + i - 1) % g_count];
-          const double turn = std::remainder(new_phi[e] - phi[e], two_pi);
-          if (!fixed[e] && std::abs(turn) > max_corner_turn) moderate = false;
-        }
-        if (!moderate) continue;
-        double angle = phi[start];
-        for (std::size_t i = 1; i < ends.size(); ++i) {
-          const std::size_t e = (start + i) % ends.size();
-          angle += new_gap[(start + i - 1) % g_count];
-          if (fixed[e]) continue;
-          const Point_3 d = ends[e].sign * *ends[e].d;
-          const double along = d.dot(normal);
-          const double r = internal::project_out(d, normal).norm();
-          const Point_3 turned = r * (std::cos(angle) * e1 + std::sin(angle) * e2) + along * normal;
-          *ends[e].d = ends[e].sign * turned;
+          Point_3 plane = normal;
+          if (local) {
+            Point_3 sum_normal = Point_3::Zero();
+            for (std::size_t i = first_gap; i < i1; ++i) {
+              const std::size_t q = (start + i) % g_count;
+              if (q < run.size()) sum_normal += corner_normal(cs[run[q]], v);
+            }
+            if (sum_normal.norm() > 0) plane = sum_normal.normalized();
+          }
+          Point_3 f1 = internal::project_out(
+              ends[(start + first_gap) % e_count].sign * *ends[(start + first_gap) % e_count].d, plane);
+          if (!(f1.norm() > 0)) continue;
+          f1.normalize();
+          const Point_3 f2 = plane.cross(f1);
+          std::vector<double> seg_phi, seg_gap;
+          for (std::size_t i = first_gap; i <= i1; ++i) {
+            const End_ref& e = ends[(start + i) % e_count];
+            const Point_3 d = e.sign * *e.d;
+            seg_phi.push_back(std::atan2(d.dot(f2), d.dot(f1)));
+          }
+          double sum = 0, seg_sum = 0;
+          for (std::size_t i = first_gap; i < i1; ++i) {
+            const std::size_t q = (start + i) % g_count;
+            sum += gap[q];
+            const std::size_t k = i - first_gap;
+            seg_gap.push_back(local ? std::fmod(seg_phi[k + 1] - seg_phi[k] + 2 * two_pi, two_pi) : gap[q]);
+            seg_sum += seg_gap.back();
+          }
+          if (local) {
+            // The segment turns as in the junction's plane, up to the inverted corners.
+            while (seg_sum > sum + 0.5 * two_pi) {
+              const auto largest = std::max_element(seg_gap.begin(), seg_gap.end());
+              if (*largest <= 0.5 * two_pi) break;
+              *largest -= two_pi;
+              seg_sum -= two_pi;
+            }
+            sum = seg_sum;
+          }
+          // A tangent turned far from its chain's chord makes the curve hook within its end
+          // edge: then the corners may get thinner (down to a sixth of the angle limit, the
+          // surface's sides then unfold within their cells, `unfold_sides()`), else the segment
+          // is left as it was.
+          std::vector<double> new_phi(i1 - first_gap + 1, seg_phi[0]);
+          bool moderate = false;
+          for (double thinner : {1.0, 0.5, 1.0 / 6}) {
+            const double lo_t = thinner * lo;
+            auto bound_hi = [&](std::size_t q) {
+              return q < run.size() ? boost::math::constants::pi<double>() - lo_t
+                                    : boost::math::constants::pi<double>() + 0.5 * lo_t;
+            };
+            double b_lo = 0, b_hi = 0;
+            for (std::size_t i = first_gap; i < i1; ++i) {
+              const std::size_t q = (start + i) % g_count;
+              b_lo += lo_t, b_hi += bound_hi(q);
+            }
+            auto shifted = [&](double lambda, std::size_t i) {
+              const std::size_t q = (start + i) % g_count;
+              return std::min(bound_hi(q), std::max(lo_t, seg_gap[i - first_gap] + lambda));
+            };
+            double lambda = 0;
+            if (b_lo <= sum && sum <= b_hi) {
+              double lo_l = -two_pi, hi_l = two_pi;
+              for (int it = 0; it < 100; ++it) {
+                double r = 0;
+                for (std::size_t i = first_gap; i < i1; ++i) r += shifted(0.5 * (lo_l + hi_l), i);
+                (r < sum ? lo_l : hi_l) = 0.5 * (lo_l + hi_l);
+              }
+              lambda = 0.5 * (lo_l + hi_l);
+            }
+            const double rest = sum < b_lo   ? (sum - b_lo) / (i1 - first_gap)
+                                : sum > b_hi ? (sum - b_hi) / (i1 - first_gap)
+                                             : 0;
+            moderate = true;
+            for (std::size_t i = first_gap; i < i1; ++i) {
+              const std::size_t q = (start + i) % g_count, k = i - first_gap;
+              const double g_new = sum < b_lo ? lo_t + rest : sum > b_hi ? bound_hi(q) + rest : shifted(lambda, i);
+              new_phi[k + 1] = new_phi[k] + g_new;
+              if ((i + 1 < i1 || !fixed[(start + i1) % e_count]) &&
+                  std::abs(std::remainder(new_phi[k + 1] - seg_phi[k + 1], two_pi)) > max_corner_turn)
+                moderate = false;
+            }
+            if (moderate) break;
+          }
+          if (!moderate) continue;
+          for (std::size_t i = first_gap + 1; i <= i1; ++i) {
+            const End_ref& e = ends[(start + i) % e_count];
+            if (fixed[(start + i) % e_count]) continue;
+            const double angle = new_phi[i - first_gap];
+            const Point_3 d = e.sign * *e.d;
+            const double along = d.dot(plane);
+            const double r = internal::project_out(d, plane).norm();
+            const Point_3 turned = r * (std::cos(angle) * f1 + std::sin(angle) * f2) + along * plane;
+            *e.d = e.sign * turned;
+          }
         }
       }
     }
@@ -787,7 +1080,7 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
     for (int b = 0; b < nvp; ++b)
       for (int a = 0; a < nu; ++a)
         poles[static_cast<std::size_t>(b) * nu + a] = columns.block<1, 3>(b, 3 * a).transpose();
-    mp.surface = Bspline_surface(sys_u.knots(), sys_v.knots(), std::move(poles));
+    mp.surface = internal::unfold_sides(Bspline_surface(sys_u.knots(), sys_v.knots(), std::move(poles)));
   }
   return model;
 }
