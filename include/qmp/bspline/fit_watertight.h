@@ -38,7 +38,9 @@
 //     one-sided difference of step 5 is nearly parallel to the side or tiny, and the interpolant
 //     between two vertices turns over: a 150-180 degree normal jump within one boundary edge,
 //     while the jump at the vertices is zero. So every cross tangent is limited (`limit_shear()`):
-//     at least 30 degrees from the side, on the patch's side of it (oriented by the prescribed
+//     at least 30 degrees from the side (its curve's tangent there, which a turned end tangent may
+//     bend away from the chord: limited against the chord, a tangent could end up on the wrong side
+//     of the curve, a 180-degree jump at the vertex itself), on the patch's side of it (oriented by the prescribed
 //     plane, else by the normal of the patch's quads at the vertex), and a component across the
 //     side of at least a quarter of the side's mean grid spacing; in the prescribed plane it stays
 //     there, so G1 at the vertices is kept, and a tangent that satisfies this is left alone. The
@@ -1007,8 +1009,18 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
         if (!(normal.norm() > 0)) return d;
         normal.normalize();
       }
-      const Point_3 along = side % 2 == 0 ? Point_3(at(t + 1, side == 0 ? 0 : n) - at(t - 1, side == 0 ? 0 : n))
-                                          : Point_3(at(side == 3 ? 0 : m, t + 1) - at(side == 3 ? 0 : m, t - 1));
+      // The side's direction: its curve's tangent inside a chain (the surface's own derivative
+      // along the side there, which a turned end tangent may bend away from the chord), else
+      // (a junction on the side) the chord.
+      Point_3 along = side % 2 == 0 ? Point_3(at(t + 1, side == 0 ? 0 : n) - at(t - 1, side == 0 ? 0 : n))
+                                    : Point_3(at(side == 3 ? 0 : m, t + 1) - at(side == 3 ? 0 : m, t - 1));
+      for (const Model_side_piece& p : mp.sides[side]) {
+        const int edges = static_cast<int>(model.chains[p.chain].vertices.size()) - 1;
+        if (t <= p.first || t >= p.first + edges) continue;
+        const double k = p.reversed ? p.first + edges - t : t - p.first;
+        const Point_3 tangent = model.chains[p.chain].curve.evaluate(k, 1);
+        if (tangent.norm() > 0) along = p.reversed ? Point_3(-tangent) : tangent;
+      }
       return internal::limit_shear(d, along, normal, side % 2 == 0, spacing[side]);
     };
     std::vector<Point_3> tb(m + 1), tt(m + 1), tl(n + 1), tr(n + 1);
