@@ -19,9 +19,10 @@
 /// A region that touches itself along a seam (the line of the first cut across an annulus, with the
 /// region on both sides) is tried first with the line parallel to the seam through the vertex
 /// farthest from it on a line round the region (`internal::Region_cutter::seam_halving_cut()`):
-/// two patches of about the same size, at the same places on a midpoint refinement. The greedy order would try the lines through every seam vertex first
-/// (each leaves two regions that touch themselves) and then keep a line one quad beside the seam: a
-/// strip of width one, found after about twice the seam's length of floods of the whole region.
+/// two patches of about the same size, at the same places on a midpoint refinement. The greedy
+/// order would try the lines through every seam vertex first (each leaves two regions that touch
+/// themselves) and then keep a line one quad beside the seam: a strip of width one, found after
+/// about twice the seam's length of floods of the whole region.
 ///
 /// Cost: the regions to analyse are found from the boundary loops of the paths
 /// (`internal::regions_to_analyse()`): a loop with four convex corners and nothing else is a grid disk
