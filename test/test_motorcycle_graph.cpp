@@ -13,6 +13,7 @@
 #include <CGAL/boost/graph/graph_traits_Polyhedron_3.h>
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -278,6 +279,14 @@ TEST(MotorcycleGraph, CylinderWithoutExtraordinaryVertexIsCutTwice) {
   const qmp::Partition_statistics s = mg.statistics();
   EXPECT_EQ(s.patches, 2u);
   EXPECT_EQ(s.traced_edges, 10u) << "two lines from border to border";
+  // the second line is the first one's parallel farthest from it: two halves, not a strip of
+  // width one beside the first line
+  auto patch = m.add_property_map<Mesh::Face_index, int>("f:patch", -1).first;
+  mg.output_partition(patch);
+  std::map<int, int> quads;
+  for (Mesh::Face_index f : faces(m)) ++quads[patch[f]];
+  ASSERT_EQ(quads.size(), 2u);
+  for (const auto& [p, n] : quads) EXPECT_EQ(n, 8 * 5) << "patch " << p;
 }
 
 TEST(MotorcycleGraph, PlanarGridIsOnePatch) {
