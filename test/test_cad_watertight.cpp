@@ -366,6 +366,19 @@ INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
                            return name;
                          });
 
+// The watertight model of the partition of the mesh in `file` by the stages `np`, checked by
+// `check_watertight()`, which returns its continuity.
+template <typename NamedParameters>
+qmp::bspline::Continuity_report watertight_fit_of(const fs::path& file, const NamedParameters& np) {
+  Mesh m;
+  qmp::IO::read_quad_mesh(file.string(), m);
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  qmp::run_partition_stages(mg, np);
+  std::vector<int> labels;
+  mg.patch_labels(labels);
+  return check_watertight(m, labels, qmp::bspline::fit_watertight(m, patch_map(m, labels)));
+}
+
 // Issue 12: on part_qf, a one-row patch's cross-boundary tangents ran nearly along its side (a
 // sheared mesh quad, 175 degrees between the grid edges), and its surface folded over between two
 // grid vertices: a 173-degree normal jump across a smooth boundary. Smooth boundaries have a
@@ -376,17 +389,11 @@ INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
 TEST(CadWatertight, NoFoldAcrossTheSmoothBoundariesOfPartQf) {
   const fs::path dir = shared_meshes();
   if (dir.empty()) GTEST_SKIP() << "no shared meshes";
-  Mesh m;
-  qmp::IO::read_quad_mesh((dir / "cad/part_qf.obj").string(), m);
   // The partition the fold was found on: feature curves of at least 15 edges (the default before
   // they were measured in lengths; the current default's partition still has a 50-degree jump at a
   // reflex corner quad, one of the folds benchmark/README.md records as open).
-  qmp::Motorcycle_graph<Mesh> mg(m);
-  qmp::run_partition_stages(mg, qmp::parameters::method(qmp::Method::fc).tau(15).remove_flat_paths(true));
-  std::vector<int> labels;
-  mg.patch_labels(labels);
-  const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
-  const auto r = check_watertight(m, labels, model);
+  const auto r = watertight_fit_of(dir / "cad/part_qf.obj",
+                                   qmp::parameters::method(qmp::Method::fc).tau(15).remove_flat_paths(true));
   EXPECT_LT(r.max_normal_jump_smooth, 45.0)
       << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
 }
@@ -406,14 +413,7 @@ TEST(CadWatertight, NoFoldAtTheFlatCornerQuadsOfPartQfAndSpoolQf) {
                                                        {"cad/spool_qf.obj", qmp::Method::sc}};
   for (const auto& c : cases) {
     SCOPED_TRACE(c.first);
-    Mesh m;
-    qmp::IO::read_quad_mesh((dir / c.first).string(), m);
-    qmp::Motorcycle_graph<Mesh> mg(m);
-    qmp::run_partition_stages(mg, qmp::parameters::method(c.second));
-    std::vector<int> labels;
-    mg.patch_labels(labels);
-    const auto model = qmp::bspline::fit_watertight(m, patch_map(m, labels));
-    const auto r = check_watertight(m, labels, model);
+    const auto r = watertight_fit_of(dir / c.first, qmp::parameters::method(c.second));
     EXPECT_LT(r.max_normal_jump_smooth, 60.0)
         << "chain " << r.worst_smooth_chain << " at parameter " << r.worst_smooth_parameter;
   }
