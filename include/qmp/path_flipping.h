@@ -22,8 +22,12 @@
 /// Greedy search (the paper's choice) enumerates every PF operation at every junction, evaluates
 /// each by applying it locally (only the truncated tail and the freed paths change, and only they are
 /// re-traced and re-costed) and undoing it, applies the one that lowers G_W most, and repeats until
-/// none lowers it. Random search tries operations in a seeded random order and keeps the first that
-/// lowers G_W. Either way G_W never rises, and an operation whose result would not be a structured
+/// none lowers it. Between two applied operations only the operations near what the last one
+/// changed are listed and evaluated again (those on the paths it changed, at the vertices where a
+/// path's end came or went, and those whose cached evaluation it read), so that a step costs what
+/// it changed rather than the whole partition; the order of the others, and so the result, is that
+/// of enumerating them all again. Random search tries operations in a seeded random order and
+/// keeps the first that lowers G_W. Either way G_W never rises, and an operation whose result would not be a structured
 /// partition (checked on the regions it touched) is not applied.
 #ifndef QMP_PATH_FLIPPING_H
 #define QMP_PATH_FLIPPING_H

@@ -11,11 +11,14 @@
 #include <qmp/path_flipping.h>
 
 #include <CGAL/Named_function_parameters.h>
+#include <CGAL/assertions.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <set>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -76,51 +79,13 @@ class Path_flipper {
     double g = total_cost();
     stats.cost_before = g;
     std::mt19937 rng(options.random_seed);
-    while (stats.iterations < options.max_iterations) {
-      std::vector<Candidate> candidates = enumerate();
-      bool applied = false;
-      if (options.search == Flip_search::greedy) {
-        // An operation changes only what its re-tracing touched; a candidate whose footprint the
-        // last applied operation did not touch would be evaluated to the same result: reuse it.
-        for (Candidate& c : candidates) {
-          auto it = cache_.find(key(c));
-          if (it == cache_.end() || it->second.vertex != s_.paths[c.path].vertices[c.position]) {
-            Cached entry;
-            entry.delta = apply(c);
-            entry.vertex = s_.paths[c.path].vertices[c.position];
-            entry.generation = ++generation_;
-            for (int v : footprint_) watchers_[v].emplace_back(key(c), entry.generation);
-            undo();
-            ++stats.candidates_evaluated;
-            it = cache_.insert_or_assign(key(c), entry).first;
-          }
-          c.delta = it->second.rejected ? 0. : it->second.delta;
-        }
-        // Deltas that differ by rounding only (a rescaled or translated copy of the mesh has other
-        // last bits) count as equal: candidates are ordered on a grid of `improvement`, ties in
-        // the order of enumeration. Only those below the grid's 0 can be tried (the others come
-        // after the first that does not improve G_W), so only those are sorted.
-        ranked_.clear();
-        for (std::size_t i = 0; i < candidates.size(); ++i) {
-          const long long rank = std::llround(candidates[i].delta / improvement);
-          if (rank < 0) ranked_.emplace_back(rank, i);
-        }
-        std::sort(ranked_.begin(), ranked_.end());  // by rank, then by enumeration
-        for (const std::pair<long long, std::size_t>& r : ranked_) {
-          const Candidate& c = candidates[r.second];
-          if (!(c.delta < -improvement)) break;
-          const double delta = apply(c);
-          if (touched_regions_are_grids()) {
-            forget_touched_candidates();
-            keep(on_flip, stats, g, delta, c);
-            applied = true;
-            break;
-          }
-          undo();
-          cache_[key(c)].rejected = true;  // until something near it changes
-        }
-      } else {
+    if (options.search == Flip_search::greedy) {
+      greedy_search(options, on_flip, stats, g);
+    } else {
+      while (stats.iterations < options.max_iterations) {
+        std::vector<Candidate> candidates = enumerate();
         std::shuffle(candidates.begin(), candidates.end(), rng);
+        bool applied = false;
         for (const Candidate& c : candidates) {
           const double delta = apply(c);
           ++stats.candidates_evaluated;
@@ -131,8 +96,8 @@ class Path_flipper {
           }
           undo();
         }
+        if (!applied) break;
       }
-      if (!applied) break;
     }
     stats.cost_after = g;
     return stats;
@@ -306,6 +271,158 @@ class Path_flipper {
     return (static_cast<std::uint64_t>(c.path) << 32) | static_cast<std::uint32_t>(c.position);
   }
 
+  // The greedy search. Between two applied operations only what the last one changed is looked at
+  // again: the candidates of the paths it changed, of the paths through a vertex where the set of
+  // paths ending there changed, and of the paths with a cached evaluation it made stale. The other
+  // candidates keep their place and their evaluation. The result is that of enumerating and ranking
+  // every candidate at each step, as the paper's greedy search does: candidates are ordered on a grid
+  // of `improvement` (deltas that differ by rounding only, as on a rescaled or translated copy of the
+  // mesh, count as equal), ties in the order of enumeration (by path, then position).
+  template <typename OnFlip>
+  void greedy_search(const Flip_parameters& options, const OnFlip& on_flip, Flip_statistics& stats, double& g) {
+    index_path_ends();
+    const std::size_t number_of_paths = s_.paths.size();
+    indexed_end_.resize(number_of_paths);
+    for (std::size_t p = 0; p < number_of_paths; ++p) indexed_end_[p] = s_.paths[p].last();
+    listed_.assign(number_of_paths, {});
+    improving_.clear();
+    relist_mark_.assign(number_of_paths, 0);
+    for (std::size_t p = 0; p < number_of_paths; ++p) list_candidates(static_cast<int>(p), stats);
+
+    while (stats.iterations < options.max_iterations) {
+      bool applied = false;
+      for (auto it = improving_.begin(); it != improving_.end();) {
+        const Candidate c{std::get<1>(*it), std::get<2>(*it)};
+        if (!(cache_.find(key(c))->second.delta < -improvement)) break;  // nothing after it improves
+        const double delta = apply(c);
+        if (touched_regions_are_grids()) {
+          // what must be listed again, read from the log before keep() closes it
+          relist_.clear();
+          forget_touched_candidates();
+          moved_ends_.clear();
+          s_.for_each_changed_path([&](int p) {
+            mark_for_listing(p);
+            if (static_cast<std::size_t>(p) < number_of_paths && indexed_end_[p] != s_.paths[p].last())
+              moved_ends_.push_back(p);
+          });
+          keep(on_flip, stats, g, delta, c);
+          if (s_.paths.size() != number_of_paths) {  // an operation never adds paths; if one did, start over
+            greedy_search(options, on_flip, stats, g);
+            return;
+          }
+          update_ends_and_relist(stats);
+          CGAL_assertion(lists_match_enumeration());
+          applied = true;
+          break;
+        }
+        undo();
+        cache_[key(c)].rejected = true;  // until something near it changes
+        set_rank(c, 0);
+        it = improving_.erase(it);
+      }
+      if (!applied) break;
+    }
+  }
+
+  // What the incremental lists must equal: the index of path ends and every candidate of
+  // `enumerate()`, with the rank of its cached evaluation (checked after each applied operation
+  // when assertions are on).
+  bool lists_match_enumeration() {
+    const std::vector<int> head = ending_head_, next = ending_next_;
+    const std::vector<Candidate> all = enumerate();  // indexes the path ends again
+    if (head != ending_head_ || next != ending_next_) return false;
+    std::size_t i = 0, below_zero = 0;
+    for (std::size_t p = 0; p < listed_.size(); ++p)
+      for (const Listed& l : listed_[p]) {
+        if (i >= all.size() || all[i].path != static_cast<int>(p) || all[i].position != l.position) return false;
+        auto it = cache_.find(key(all[i++]));
+        if (it == cache_.end() || it->second.vertex != s_.paths[p].vertices[l.position]) return false;
+        if (std::llround((it->second.rejected ? 0. : it->second.delta) / improvement) != l.rank) return false;
+        if ((l.rank < 0) != (improving_.count(Ranked{l.rank, static_cast<int>(p), l.position}) == 1)) return false;
+        below_zero += l.rank < 0;
+      }
+    return i == all.size() && below_zero == improving_.size();
+  }
+
+  // The delta of candidate `c` for ranking (0 for one that broke a region), from the cache when the
+  // cached evaluation is of the same operation, otherwise evaluated (applied and undone) and cached.
+  double ranked_delta(const Candidate& c, Flip_statistics& stats) {
+    auto it = cache_.find(key(c));
+    const int v = s_.paths[c.path].vertices[c.position];
+    if (it == cache_.end() || it->second.vertex != v) {
+      Cached entry;
+      entry.delta = apply(c);
+      entry.vertex = v;
+      entry.generation = ++generation_;
+      for (int u : footprint_) watchers_[u].emplace_back(key(c), entry.generation);
+      undo();
+      ++stats.candidates_evaluated;
+      it = cache_.insert_or_assign(key(c), entry).first;
+    }
+    return it->second.rejected ? 0. : it->second.delta;
+  }
+
+  // Lists the candidates of path `p` again (as `enumerate()` does for it), each with its rank.
+  void list_candidates(int p, Flip_statistics& stats) {
+    std::vector<Listed>& listed = listed_[p];
+    for (const Listed& l : listed)
+      if (l.rank < 0) improving_.erase(Ranked{l.rank, p, l.position});
+    listed.clear();
+    const Path_record& w = s_.paths[p];
+    if (w.kind == Path_kind::cut || w.fixed_edges == w.number_of_edges() || m_.is_extraordinary(w.last())) return;
+    for (std::size_t k = std::max<std::size_t>(1, w.fixed_edges); k < w.vertices.size(); ++k) {
+      bool other = false;
+      for (int q = ending_head_[w.vertices[k]]; q != -1 && !other; q = ending_next_[q]) other = q != p;
+      if (!other) continue;
+      const Candidate c{p, static_cast<int>(k)};
+      const long long rank = std::llround(ranked_delta(c, stats) / improvement);
+      listed.push_back(Listed{c.position, rank});
+      if (rank < 0) improving_.emplace(rank, p, c.position);
+    }
+  }
+
+  void set_rank(const Candidate& c, long long rank) {
+    std::vector<Listed>& listed = listed_[c.path];
+    auto l = std::lower_bound(listed.begin(), listed.end(), c.position,
+                              [](const Listed& a, int position) { return a.position < position; });
+    l->rank = rank;
+  }
+
+  void mark_for_listing(int p) {
+    if (static_cast<std::size_t>(p) >= relist_mark_.size() || relist_mark_[p]) return;
+    relist_mark_[p] = 1;
+    relist_.push_back(p);
+  }
+
+  // After an applied operation: moves the paths whose end moved to the list of their new end vertex
+  // (lists stay in increasing order of path), marks the paths through both end vertices (a
+  // candidate there may have appeared or gone), then lists every marked path again.
+  void update_ends_and_relist(Flip_statistics& stats) {
+    auto mark_paths_through = [&](int v) {
+      int h = m_.out[v];
+      for (int i = 0; i < m_.valence[v]; ++i, h = m_.next_around_source(h))
+        if (s_.edge_path[h >> 1] != -1) mark_for_listing(s_.edge_path[h >> 1]);
+    };
+    for (int p : moved_ends_) {
+      const int from = indexed_end_[p], to = s_.paths[p].last();
+      int* link = &ending_head_[from];
+      while (*link != p) link = &ending_next_[*link];
+      *link = ending_next_[p];
+      if (ending_head_[to] == -1) ending_vertices_.push_back(to);
+      link = &ending_head_[to];
+      while (*link != -1 && *link < p) link = &ending_next_[*link];
+      ending_next_[p] = *link;
+      *link = p;
+      indexed_end_[p] = to;
+      mark_paths_through(from);
+      mark_paths_through(to);
+    }
+    for (int p : relist_) {
+      relist_mark_[p] = 0;
+      list_candidates(p, stats);
+    }
+  }
+
   // After an operation is applied, before its log is closed: drop the cached candidates whose
   // footprint contains a vertex whose status, or an incident edge's owner, the operation changed.
   // Each evaluation registered itself with the vertices of its footprint (`watchers_`), so this
@@ -316,7 +433,10 @@ class Path_flipper {
       if (w == watchers_.end()) return;
       for (const std::pair<std::uint64_t, std::uint64_t>& k : w->second) {
         auto it = cache_.find(k.first);
-        if (it != cache_.end() && it->second.generation == k.second) cache_.erase(it);
+        if (it != cache_.end() && it->second.generation == k.second) {
+          cache_.erase(it);
+          mark_for_listing(static_cast<int>(k.first >> 32));  // its candidate, if listed, is evaluated again
+        }
       }
       watchers_.erase(w);  // its entries are all gone: erased now, or replaced before
     };
@@ -351,7 +471,20 @@ class Path_flipper {
   std::vector<int> touched_edges_;  // edges the operation released (truncated, or taken back)
   std::vector<int> footprint_;      // vertices the last apply() read or changed
   std::unordered_map<std::uint64_t, Cached> cache_;
-  std::vector<std::pair<long long, std::size_t>> ranked_;  // greedy search: (rank, candidate) of the improving ones
+  // greedy search: per path its candidates by position, with their rank (`llround(delta /
+  // improvement)`, 0 for a rejected one); the (rank, path, position) of those ranked below 0, in the
+  // order they are tried; the end vertex each path is listed under in `ending_head_`; the paths to
+  // list again after an applied operation (marked), and those of them whose end moved
+  struct Listed {
+    int position;
+    long long rank;
+  };
+  using Ranked = std::tuple<long long, int, int>;
+  std::vector<std::vector<Listed>> listed_;
+  std::set<Ranked> improving_;
+  std::vector<int> indexed_end_;
+  std::vector<int> relist_, moved_ends_;
+  std::vector<char> relist_mark_;
   // per vertex: the cached evaluations (key, generation) whose footprint holds it
   std::unordered_map<int, std::vector<std::pair<std::uint64_t, std::uint64_t>>> watchers_;
   std::uint64_t generation_ = 0;
