@@ -374,7 +374,9 @@ TEST(ResolutionIndependence, SharedMeshesKeepTheirLayoutWhenRefined) {
     const Mesh fine = midpoint_refinement(m, parent);
     const auto np = qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true);
     const Layout coarse = partition_layout_of(m, np), refined = partition_layout_of(fine, np);
-    if (exact.count(f)) EXPECT_TRUE(same_layout(coarse, refined, parent)) << f;
+    if (exact.count(f)) {
+      EXPECT_TRUE(same_layout(coarse, refined, parent)) << f;
+    }
     EXPECT_LE(std::abs(double(refined.patches) - double(coarse.patches)), 0.1 * coarse.patches)
         << f << ": " << coarse.patches << " patches, refined " << refined.patches;
   }
