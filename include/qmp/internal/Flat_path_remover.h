@@ -7,6 +7,7 @@
 #include <qmp/internal/Tracing_state.h>
 #include <qmp/remove_flat_paths.h>
 
+#include <queue>
 #include <vector>
 
 namespace qmp {
@@ -28,20 +29,29 @@ class Flat_path_remover {
     double g = flipper_.total_cost();
     stats.cost_before = g;
     std::vector<char> tried(s_.paths.size(), 0);
-    // F(W) of every path, updated for the paths a kept removal changed
+    // F(W) of every path, updated for the paths a kept removal changed, and the paths to try by
+    // decreasing F(W), ties by increasing path (an entry is current while its path's version is)
     std::vector<double> cost(s_.paths.size());
-    for (std::size_t p = 0; p < s_.paths.size(); ++p) cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
+    std::vector<unsigned> version(s_.paths.size(), 0);
+    std::priority_queue<Queued> queue;
+    auto enqueue = [&](std::size_t p) {
+      cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
+      ++version[p];
+      if (cost[p] > options.eta && !tried[p]) queue.push(Queued{cost[p], static_cast<int>(p), version[p]});
+    };
+    for (std::size_t p = 0; p < s_.paths.size(); ++p) enqueue(p);
+    // what the removals read: kept up to date by commit_keeping_index(), restored by undo()
+    flipper_.index_path_ends();
     for (;;) {
+      // the untried path of largest F(W) above eta that has a part after its feature curve
       int best = -1;
-      double best_cost = options.eta;
-      for (std::size_t p = 0; p < s_.paths.size(); ++p) {
-        const Path_record& r = s_.paths[p];
-        if (tried[p] || r.kind == Path_kind::cut || r.number_of_edges() <= r.fixed_edges) continue;
-        const double c = cost[p];
-        if (c > best_cost) {
-          best_cost = c;
-          best = static_cast<int>(p);
-        }
+      while (best == -1 && !queue.empty()) {
+        const Queued top = queue.top();
+        queue.pop();
+        const Path_record& r = s_.paths[top.path];
+        if (top.version == version[top.path] && !tried[top.path] && r.kind != Path_kind::cut &&
+            r.number_of_edges() > r.fixed_edges)
+          best = top.path;
       }
       if (best == -1) break;
       tried[best] = 1;
@@ -50,7 +60,6 @@ class Flat_path_remover {
       // the edges at both ends of the removed part, as halfedges leaving the end vertices
       const int first = m_.halfedge(w.vertices[k0], w.vertices[k0 + 1]);
       const int last = m_.halfedge(w.last(), w.vertices[w.vertices.size() - 2]);
-      flipper_.index_path_ends();
       const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
       ++stats.tried;
       bool keep = delta <= 1e-9;
@@ -68,10 +77,11 @@ class Flat_path_remover {
           if (static_cast<std::size_t>(p) >= cost.size()) {
             cost.resize(p + 1);
             tried.resize(p + 1, 0);
+            version.resize(p + 1, 0);
           }
-          cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
+          enqueue(static_cast<std::size_t>(p));
         });
-        flipper_.commit();
+        flipper_.commit_keeping_index();
         g += delta;
         ++stats.removed;
       } else {
@@ -83,6 +93,13 @@ class Flat_path_remover {
   }
 
  private:
+  struct Queued {
+    double cost;
+    int path;
+    unsigned version;
+    bool operator<(const Queued& o) const { return cost != o.cost ? cost < o.cost : path > o.path; }
+  };
+
   const Quad_topology& m_;
   Tracing_state& s_;
   Flipper& flipper_;

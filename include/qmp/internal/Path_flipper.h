@@ -52,7 +52,7 @@ struct Ignore_flips {
 
 /// The PF operation and the searches. Its edits go through the state's change log: `apply()`
 /// opens it, `undo()` and `commit()` close it. Flat path removal uses `index_path_ends()`, `apply()`,
-/// `touched_regions_are_grids()`, `undo()` and `commit()` for its own removals.
+/// `touched_regions_are_grids()`, `undo()` and `commit_keeping_index()` for its own removals.
 template <typename SpeedPolicy, typename SeedOrder>
 class Path_flipper {
  public:
@@ -132,12 +132,29 @@ class Path_flipper {
     for (int v : ending_vertices_) ending_head_[v] = -1;
     ending_vertices_.clear();
     ending_next_.assign(s_.paths.size(), -1);
+    indexed_end_.resize(s_.paths.size());
     for (std::size_t p = s_.paths.size(); p-- > 0;) {
       const int v = s_.paths[p].last();
       if (ending_head_[v] == -1) ending_vertices_.push_back(v);
       ending_next_[p] = ending_head_[v];
       ending_head_[v] = static_cast<int>(p);
+      indexed_end_[p] = v;
     }
+  }
+
+  /// `commit()`, and the index of path ends kept as `index_path_ends()` would make it again: the
+  /// paths whose end the edit moved are moved in it (for edits applied after `index_path_ends()`).
+  void commit_keeping_index() {
+    const std::size_t indexed = indexed_end_.size();
+    collect_moved_ends();
+    const bool added = s_.paths.size() != indexed;
+    commit();
+    if (added) {
+      index_path_ends();
+      return;
+    }
+    for (int p : moved_ends_) move_end(p);
+    CGAL_assertion(index_is_current());
   }
 
   // Every (path, k) where k >= 1, the path's end is not extraordinary, and another path ends at v_k.
@@ -282,8 +299,6 @@ class Path_flipper {
   void greedy_search(const Flip_parameters& options, const OnFlip& on_flip, Flip_statistics& stats, double& g) {
     index_path_ends();
     const std::size_t number_of_paths = s_.paths.size();
-    indexed_end_.resize(number_of_paths);
-    for (std::size_t p = 0; p < number_of_paths; ++p) indexed_end_[p] = s_.paths[p].last();
     listed_.assign(number_of_paths, {});
     improving_.clear();
     relist_mark_.assign(number_of_paths, 0);
@@ -299,12 +314,8 @@ class Path_flipper {
           // what must be listed again, read from the log before keep() closes it
           relist_.clear();
           forget_touched_candidates();
-          moved_ends_.clear();
-          s_.for_each_changed_path([&](int p) {
-            mark_for_listing(p);
-            if (static_cast<std::size_t>(p) < number_of_paths && indexed_end_[p] != s_.paths[p].last())
-              moved_ends_.push_back(p);
-          });
+          s_.for_each_changed_path([&](int p) { mark_for_listing(p); });
+          collect_moved_ends();
           keep(on_flip, stats, g, delta, c);
           if (s_.paths.size() != number_of_paths) {  // an operation never adds paths; if one did, start over
             greedy_search(options, on_flip, stats, g);
@@ -328,9 +339,8 @@ class Path_flipper {
   // `enumerate()`, with the rank of its cached evaluation (checked after each applied operation
   // when assertions are on).
   bool lists_match_enumeration() {
-    const std::vector<int> head = ending_head_, next = ending_next_;
-    const std::vector<Candidate> all = enumerate();  // indexes the path ends again
-    if (head != ending_head_ || next != ending_next_) return false;
+    if (!index_is_current()) return false;
+    const std::vector<Candidate> all = enumerate();
     std::size_t i = 0, below_zero = 0;
     for (std::size_t p = 0; p < listed_.size(); ++p)
       for (const Listed& l : listed_[p]) {
@@ -342,6 +352,13 @@ class Path_flipper {
         below_zero += l.rank < 0;
       }
     return i == all.size() && below_zero == improving_.size();
+  }
+
+  // Whether the index of path ends is what `index_path_ends()` makes of the paths now (it is, after).
+  bool index_is_current() {
+    const std::vector<int> head = ending_head_, next = ending_next_;
+    index_path_ends();
+    return head == ending_head_ && next == ending_next_;
   }
 
   // The delta of candidate `c` for ranking (0 for one that broke a region), from the cache when the
@@ -404,23 +421,37 @@ class Path_flipper {
         if (s_.edge_path[h >> 1] != -1) mark_for_listing(s_.edge_path[h >> 1]);
     };
     for (int p : moved_ends_) {
-      const int from = indexed_end_[p], to = s_.paths[p].last();
-      int* link = &ending_head_[from];
-      while (*link != p) link = &ending_next_[*link];
-      *link = ending_next_[p];
-      if (ending_head_[to] == -1) ending_vertices_.push_back(to);
-      link = &ending_head_[to];
-      while (*link != -1 && *link < p) link = &ending_next_[*link];
-      ending_next_[p] = *link;
-      *link = p;
-      indexed_end_[p] = to;
-      mark_paths_through(from);
-      mark_paths_through(to);
+      mark_paths_through(indexed_end_[p]);
+      move_end(p);
+      mark_paths_through(indexed_end_[p]);
     }
     for (int p : relist_) {
       relist_mark_[p] = 0;
       list_candidates(p, stats);
     }
+  }
+
+  // Before the log of an edit is closed: the paths indexed under an end vertex the edit moved.
+  void collect_moved_ends() {
+    moved_ends_.clear();
+    s_.for_each_changed_path([&](int p) {
+      if (static_cast<std::size_t>(p) < indexed_end_.size() && indexed_end_[p] != s_.paths[p].last())
+        moved_ends_.push_back(p);
+    });
+  }
+
+  // Moves path `p` from the list of its indexed end vertex to that of its end vertex now, in order.
+  void move_end(int p) {
+    const int from = indexed_end_[p], to = s_.paths[p].last();
+    int* link = &ending_head_[from];
+    while (*link != p) link = &ending_next_[*link];
+    *link = ending_next_[p];
+    if (ending_head_[to] == -1) ending_vertices_.push_back(to);
+    link = &ending_head_[to];
+    while (*link != -1 && *link < p) link = &ending_next_[*link];
+    ending_next_[p] = *link;
+    *link = p;
+    indexed_end_[p] = to;
   }
 
   // After an operation is applied, before its log is closed: drop the cached candidates whose
