@@ -256,7 +256,7 @@ class Motorcycle_graph {
   void clear_paths() {
     labels_valid_ = false;
     if (state_.paths.empty() && pending_.empty() && feature_curves_.empty() && !seeded_) return;  // nothing to clear
-    state_ = internal::Tracing_state(topology_);
+    state_.reset();  // in place: a new state beside the old one would hold both for a moment
     pending_.clear();
     feature_curves_.clear();
     seeded_ = false;

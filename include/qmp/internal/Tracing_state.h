@@ -7,6 +7,7 @@
 #include <qmp/internal/Quad_topology.h>
 #include <qmp/motorcycle_tracing.h>
 
+#include <algorithm>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -56,6 +57,23 @@ class Tracing_state {
         edge_path(mesh.number_of_edges(), -1),
         in_flight(mesh.number_of_halfedges(), -1),
         path_logged_(0) {}
+
+  /// Back to the state just constructed for the same mesh (nothing traced, no path, no log), in
+  /// place: the arrays per vertex, edge and halfedge are refilled, not reallocated; the paths and
+  /// the logs are released.
+  void reset() {
+    std::fill(vertex_time.begin(), vertex_time.end(), untraced);
+    std::fill(edge_path.begin(), edge_path.end(), -1);
+    std::fill(in_flight.begin(), in_flight.end(), -1);
+    paths = std::vector<Path_record>();
+    logging_ = false;
+    paths_before_ = 0;
+    transaction_ = 0;
+    path_logged_ = std::vector<unsigned>();
+    edge_log_ = std::vector<std::pair<int, int>>();
+    vertex_log_ = std::vector<std::pair<int, double>>();
+    path_log_ = std::vector<std::pair<int, Path_record>>();
+  }
 
   bool is_traced(int v) const { return vertex_time[v] != untraced; }
 
