@@ -14,9 +14,10 @@
 /// \endcode
 ///
 /// `partition_quad_mesh()` runs the stages of each method in one call. The class holds the state
-/// (the mesh's compact connectivity, its points, the paths) and calls the steps, each whole in the
-/// header named after it: dihedral_angles.h, speed_control.h, feature_curves.h,
-/// cut_non_disk_regions.h, path_flipping.h, remove_flat_paths.h, path_cost.h.
+/// (the mesh's compact connectivity, the paths; the points are read from the mesh, through its
+/// vertex point map, not copied) and calls the steps, each whole in the header named after it:
+/// dihedral_angles.h, speed_control.h, feature_curves.h, cut_non_disk_regions.h, path_flipping.h,
+/// remove_flat_paths.h, path_cost.h.
 #ifndef QMP_MOTORCYCLE_GRAPH_H
 #define QMP_MOTORCYCLE_GRAPH_H
 
@@ -47,6 +48,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace qmp {
@@ -84,6 +86,12 @@ class Motorcycle_graph {
   using edge_descriptor = typename Graph_traits::edge_descriptor;
   using face_descriptor = typename Graph_traits::face_descriptor;
   using Point_3 = typename GeomTraits::Point_3;
+  /// What `point()` returns: a const reference to the point in the mesh when the vertex point map
+  /// gives references (as `CGAL::Surface_mesh`'s does), else the point by value.
+  using Point_reference = std::conditional_t<
+      std::is_reference_v<decltype(get(std::declval<const VertexPointMap&>(), std::declval<vertex_descriptor>()))>,
+      const typename boost::property_traits<VertexPointMap>::value_type&,
+      typename boost::property_traits<VertexPointMap>::value_type>;
 
   /// A feature curve: its vertices (for type 2 the extraordinary end first; a closed curve repeats
   /// its first vertex at the end) and its type.
@@ -104,7 +112,8 @@ class Motorcycle_graph {
   };
 
   /// Validates `g` (see `validate_quad_mesh()`) and copies its connectivity. `g` must outlive this
-  /// object and stay unchanged. Vertices and faces are numbered by the graph's default index maps
+  /// object and stay unchanged, points included: they are read from `g` when needed, not copied.
+  /// Vertices and faces are numbered by the graph's default index maps
   /// (`CGAL::get_initialized_vertex_index_map(g)`...), the numbering used in messages and reports.
   ///
   /// \cgalNamedParamsBegin
@@ -133,14 +142,9 @@ class Motorcycle_graph {
     topology_ = internal::build_quad_topology(g, vim_, fim, him, halfedges_);
     // with the mesh's own indices, number i is the element of index i: no tables of descriptors
     own_indices_ = internal::uses_own_indices(g, vim_, fim, him);
-    const auto& vim = vim_;
-    if (!own_indices_) vertices_.assign(num_vertices(g), vertex_descriptor());
-    points_.resize(num_vertices(g));
-    for (vertex_descriptor v : vertices(g)) {
-      if (!own_indices_) vertices_[get(vim, v)] = v;
-      points_[get(vim, v)] = get(vpm_, v);
-    }
     if (!own_indices_) {
+      vertices_.assign(num_vertices(g), vertex_descriptor());
+      for (vertex_descriptor v : vertices(g)) vertices_[get(vim_, v)] = v;
       faces_.assign(num_faces(g), face_descriptor());
       for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
     }
@@ -239,7 +243,7 @@ class Motorcycle_graph {
     const internal::Removal_parameters options = internal::Removal_parameters::from(np);
     labels_valid_ = false;
     auto kink = [this, &options](int v, int h) {
-      return internal::boundary_kink(topology_, points_, v, h, options.smooth_angle, traits_);
+      return internal::boundary_kink(topology_, vertex_points(), v, h, options.smooth_angle, traits_);
     };
     const Removal_statistics stats = with_speed_policy([&](const auto& speed) {
       using Flipper = internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order>;
@@ -314,12 +318,13 @@ class Motorcycle_graph {
   /// \throws Partition_failure if some region cannot be cut (not observed on any test mesh).
   std::size_t cut_non_disk_regions() {
     labels_valid_ = false;
-    auto vertex_less = [this](int a, int b) {
-      const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points_[a], points_[b]);
+    const Vertex_points points = vertex_points();
+    auto vertex_less = [this, points](int a, int b) {
+      const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points[a], points[b]);
       return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
     };
-    auto farther = [this, &vertex_less](int origin, int a, int b) {  // a farther from origin than b
-      const CGAL::Comparison_result c = traits_.compare_distance_3_object()(points_[origin], points_[a], points_[b]);
+    auto farther = [this, points, &vertex_less](int origin, int a, int b) {  // a farther from origin than b
+      const CGAL::Comparison_result c = traits_.compare_distance_3_object()(points[origin], points[a], points[b]);
       return c != CGAL::EQUAL ? c == CGAL::LARGER : vertex_less(a, b);
     };
     const std::size_t added = internal::cut_non_disk_regions(topology_, state_, Seed_order{this}, vertex_less, farther);
@@ -454,7 +459,9 @@ class Motorcycle_graph {
   }
 
   /// Whether edge `e` (internal index) has a dihedral angle above `rho`, by an exact predicate.
-  bool is_feature_edge(int e, double rho) const { return internal::is_sharp_edge(topology_, points_, e, rho, traits_); }
+  bool is_feature_edge(int e, double rho) const {
+    return internal::is_sharp_edge(topology_, vertex_points(), e, rho, traits_);
+  }
 
   /// `is_feature_edge(e, rho)` of every edge, by edge index (1 for a feature edge); computed on
   /// first use for a given `rho` and kept until it is asked for another.
@@ -475,12 +482,21 @@ class Motorcycle_graph {
       if (own_indices_) return face_descriptor(static_cast<typename FaceGraph::size_type>(i));
     return faces_[i];
   }
-  const Point_3& point(int i) const { return points_[i]; }
+  /// The point of vertex `i`, read from the mesh through the vertex point map.
+  Point_reference point(int i) const { return get(vpm_, vertex(i)); }
   int index(vertex_descriptor v) const { return static_cast<int>(get(vim_, v)); }
   const GeomTraits& geom_traits() const { return traits_; }
   /// @}
 
  private:
+  // The points by vertex index, read from the mesh (`points[v]`): what the geometric steps take,
+  // in place of a copy of every point.
+  struct Vertex_points {
+    const Motorcycle_graph* mg;
+    Point_reference operator[](int i) const { return mg->point(i); }
+  };
+  Vertex_points vertex_points() const { return Vertex_points{this}; }
+
   // Which of two particles meeting head-on inside an edge, having entered it at the same time,
   // keeps the edge: the one whose seed comes first in lexicographic order of points (then of the
   // other end of the seed edge), so that the choice does not depend on the numbering.
@@ -489,10 +505,9 @@ class Motorcycle_graph {
     bool operator()(int a, int b) const {
       const internal::Path_record &pa = mg->state_.paths[a], &pb = mg->state_.paths[b];
       auto cmp = mg->traits_.compare_xyz_3_object();
-      CGAL::Comparison_result c = cmp(mg->points_[pa.seed()], mg->points_[pb.seed()]);
+      CGAL::Comparison_result c = cmp(mg->point(pa.seed()), mg->point(pb.seed()));
       if (c == CGAL::EQUAL)
-        c = cmp(mg->points_[mg->topology_.target[pa.first_halfedge]],
-                mg->points_[mg->topology_.target[pb.first_halfedge]]);
+        c = cmp(mg->point(mg->topology_.target[pa.first_halfedge]), mg->point(mg->topology_.target[pb.first_halfedge]));
       return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
     }
   };
@@ -520,17 +535,18 @@ class Motorcycle_graph {
   // The length of the diagonal of the points' bounding box: the model's scale, to which the
   // feature-curve tests measure lengths.
   double bounding_box_diagonal() const {
-    if (points_.empty()) return 0;
+    if (topology_.number_of_vertices() == 0) return 0;
     auto bbox = traits_.construct_bbox_3_object();
-    CGAL::Bbox_3 b = bbox(points_.front());
-    for (const Point_3& p : points_) b += bbox(p);
+    CGAL::Bbox_3 b = bbox(point(0));
+    for (int v = 0; v < topology_.number_of_vertices(); ++v) b += bbox(point(v));
     return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
                      CGAL::square(b.zmax() - b.zmin()));
   }
 
   // Euclidean edge lengths, by edge index, computed once: every speed-controlled trace needs them.
   const std::vector<double>& edge_lengths() const {
-    if (length_.empty() && topology_.number_of_edges() > 0) length_ = internal::edge_lengths(topology_, points_);
+    if (length_.empty() && topology_.number_of_edges() > 0)
+      length_ = internal::edge_lengths(topology_, vertex_points());
     return length_;
   }
 
@@ -549,7 +565,7 @@ class Motorcycle_graph {
   // released once used, except when the feature edges are computed for `feature_coverage()`,
   // which asks for the dihedral angles next: then one pass over the faces serves both.
   const std::vector<typename GeomTraits::Vector_3>& face_normals() const {
-    if (normals_.empty()) normals_ = internal::face_normals(topology_, points_, traits_);
+    if (normals_.empty()) normals_ = internal::face_normals(topology_, vertex_points(), traits_);
     return normals_;
   }
   const std::vector<char>& feature_edges(double rho, bool keep_normals_for_theta) const {
@@ -594,7 +610,6 @@ class Motorcycle_graph {
   bool own_indices_ = false;
   std::vector<vertex_descriptor> vertices_;
   std::vector<face_descriptor> faces_;
-  std::vector<Point_3> points_;
   std::vector<internal::Pending_particle> pending_;
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
   std::vector<double> travel_time_;                             // per edge, of the last trace; empty for Constant_speed

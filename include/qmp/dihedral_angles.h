@@ -100,10 +100,10 @@ typename GeomTraits::Vector_3 quad_normal(const typename GeomTraits::Point_3& p0
                                                           scaled_to_unit_size(vector(p1, p3), traits));
 }
 
-/// The normal of face `f` of `m`, whose vertex points are `points` (by vertex index).
-template <typename GeomTraits>
-typename GeomTraits::Vector_3 face_normal(const Quad_topology& m,
-                                          const std::vector<typename GeomTraits::Point_3>& points, int f,
+/// The normal of face `f` of `m`, whose vertex points are `points[v]` (by vertex index: a vector of
+/// points, or an accessor that reads them from the mesh, as `Motorcycle_graph` passes).
+template <typename GeomTraits, typename VertexPoints>
+typename GeomTraits::Vector_3 face_normal(const Quad_topology& m, const VertexPoints& points, int f,
                                           const GeomTraits& traits) {
   const int h = m.face_halfedge[f];
   return quad_normal(points[m.source(h)], points[m.target[h]], points[m.target[m.next[h]]],
@@ -127,9 +127,8 @@ double angle_between(const typename GeomTraits::Vector_3& n1, const typename Geo
 }
 
 /// theta of edge `e` of `m`.
-template <typename GeomTraits>
-double dihedral_angle(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int e,
-                      const GeomTraits& traits) {
+template <typename GeomTraits, typename VertexPoints>
+double dihedral_angle(const Quad_topology& m, const VertexPoints& points, int e, const GeomTraits& traits) {
   if (m.is_border_edge(e)) return 0.;
   return angle_between(face_normal(m, points, m.face[2 * e], traits), face_normal(m, points, m.face[2 * e + 1], traits),
                        traits);
@@ -137,9 +136,8 @@ double dihedral_angle(const Quad_topology& m, const std::vector<typename GeomTra
 
 /// The normal of every face of `m` (`face_normal()`), by face index: computed once per face, where
 /// a loop over the edges would compute each twice.
-template <typename GeomTraits>
-std::vector<typename GeomTraits::Vector_3> face_normals(const Quad_topology& m,
-                                                        const std::vector<typename GeomTraits::Point_3>& points,
+template <typename GeomTraits, typename VertexPoints>
+std::vector<typename GeomTraits::Vector_3> face_normals(const Quad_topology& m, const VertexPoints& points,
                                                         const GeomTraits& traits) {
   std::vector<typename GeomTraits::Vector_3> normals;
   normals.reserve(static_cast<std::size_t>(m.number_of_faces()));
@@ -165,9 +163,8 @@ std::vector<double> dihedral_angles(const Quad_topology& m, const std::vector<ty
 
 /// Whether edge `e` of `m` is a feature edge, theta(e) > `rho`, decided with
 /// `dihedral_angle_exceeds()`. Border edges and edges of faces without normal are not.
-template <typename GeomTraits>
-bool is_sharp_edge(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int e, double rho,
-                   const GeomTraits& traits) {
+template <typename GeomTraits, typename VertexPoints>
+bool is_sharp_edge(const Quad_topology& m, const VertexPoints& points, int e, double rho, const GeomTraits& traits) {
   if (m.is_border_edge(e)) return false;
   const auto n1 = face_normal(m, points, m.face[2 * e], traits), n2 = face_normal(m, points, m.face[2 * e + 1], traits);
   if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) return false;

@@ -75,10 +75,11 @@ struct Removal_parameters {
 
 /// The kink test of the smoothness criterion: whether the two edges beside the outgoing halfedge
 /// `h` of `v` (the ones before and after it around `v`), which become one side of the merged patch
-/// when `h`'s path is removed, meet at an angle above `smooth_angle`.
-template <typename GeomTraits>
-bool boundary_kink(const Quad_topology& m, const std::vector<typename GeomTraits::Point_3>& points, int v, int h,
-                   double smooth_angle, const GeomTraits& traits) {
+/// when `h`'s path is removed, meet at an angle above `smooth_angle`. `points[v]` is the point of
+/// vertex v.
+template <typename GeomTraits, typename VertexPoints>
+bool boundary_kink(const Quad_topology& m, const VertexPoints& points, int v, int h, double smooth_angle,
+                   const GeomTraits& traits) {
   int before = h;
   while (m.next_around_source(before) != h) before = m.next_around_source(before);
   const int after = m.next_around_source(h);

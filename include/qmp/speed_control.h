@@ -58,10 +58,11 @@ struct Time_table_speed {
   Time travel_time(int h) const { return (*time)[h >> 1]; }
 };
 
-/// The Euclidean length of every edge of `m`, by edge index. Computed on the edge vector scaled by
-/// a power of two (exact), so that it neither underflows nor overflows at any scale.
-template <typename Point_3>
-std::vector<double> edge_lengths(const Quad_topology& m, const std::vector<Point_3>& points) {
+/// The Euclidean length of every edge of `m`, by edge index; `points[v]` is the point of vertex v.
+/// Computed on the edge vector scaled by a power of two (exact), so that it neither underflows nor
+/// overflows at any scale.
+template <typename VertexPoints>
+std::vector<double> edge_lengths(const Quad_topology& m, const VertexPoints& points) {
   std::vector<double> length(m.number_of_edges());
   for (int e = 0; e < m.number_of_edges(); ++e) {
     const auto& p = points[m.target[2 * e + 1]];
