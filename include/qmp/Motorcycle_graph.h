@@ -180,16 +180,18 @@ class Motorcycle_graph {
   /// speed control, `speed_from_map(m)` a speed per edge of the caller's (see speed_control.h).
   void trace(const Constant_speed& speed = Constant_speed()) {
     travel_time_.clear();
+    std::vector<double>().swap(length_);
     run_engine(speed);
   }
   void trace(const Dihedral_speed& speed) {
-    travel_time_ = internal::dihedral_travel_times(edge_lengths(), dihedral_angles(), speed);
+    travel_time_ = internal::dihedral_travel_times(take_edge_lengths(), dihedral_angles(), speed);
     run_engine(internal::Time_table_speed{&travel_time_});
   }
   template <typename EdgeSpeedMap>
   void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
-    travel_time_ = internal::mapped_travel_times(
-        edge_lengths(), [&](int e) { return static_cast<double>(get(speed.map, edge(halfedge_of(2 * e), graph_))); });
+    travel_time_ = internal::mapped_travel_times(take_edge_lengths(), [&](int e) {
+      return static_cast<double>(get(speed.map, edge(halfedge_of(2 * e), graph_)));
+    });
     run_engine(internal::Time_table_speed{&travel_time_});
   }
 
@@ -543,11 +545,17 @@ class Motorcycle_graph {
                      CGAL::square(b.zmax() - b.zmin()));
   }
 
-  // Euclidean edge lengths, by edge index, computed once: every speed-controlled trace needs them.
+  // Euclidean edge lengths, by edge index, computed on first use: the feature curves measure
+  // with them, then the speed-controlled trace turns them into its crossing times
+  // (`take_edge_lengths()`), so that they are not kept beside the times for the rest of the run.
   const std::vector<double>& edge_lengths() const {
     if (length_.empty() && topology_.number_of_edges() > 0)
       length_ = internal::edge_lengths(topology_, vertex_points());
     return length_;
+  }
+  std::vector<double> take_edge_lengths() {
+    edge_lengths();
+    return std::move(length_);
   }
 
   // The patch of each face for the current paths, flooded once per change of the paths (the
@@ -614,7 +622,7 @@ class Motorcycle_graph {
   typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
   std::vector<double> travel_time_;                             // per edge, of the last trace; empty for Constant_speed
   mutable std::vector<double> theta_;                           // dihedral angles, on first use
-  mutable std::vector<double> length_;                          // edge lengths, on first use
+  mutable std::vector<double> length_;                          // edge lengths, from first use to the next trace()
   mutable std::vector<char> sharp_;                             // feature edges for sharp_rho_, on first use
   mutable std::vector<typename GeomTraits::Vector_3> normals_;  // face normals, while in use (face_normals())
   mutable double sharp_rho_ = -1;

@@ -82,25 +82,26 @@ std::vector<double> edge_lengths(const Quad_topology& m, const VertexPoints& poi
 }
 
 /// The crossing time of every edge under the paper's speed control: length / max(theta, min_speed).
-inline std::vector<double> dihedral_travel_times(const std::vector<double>& length, const std::vector<double>& theta,
+/// The lengths are taken by value and turned into the times in place: the two arrays are never
+/// held at once (a caller done with its lengths moves them in).
+inline std::vector<double> dihedral_travel_times(std::vector<double> length, const std::vector<double>& theta,
                                                  const Dihedral_speed& speed) {
   if (!(speed.min_speed > 0)) throw std::invalid_argument("qmp: the minimum speed of speed control must be positive");
-  std::vector<double> time(length.size());
-  for (std::size_t e = 0; e < length.size(); ++e) time[e] = length[e] / std::max(theta[e], speed.min_speed);
-  return time;
+  for (std::size_t e = 0; e < length.size(); ++e) length[e] = length[e] / std::max(theta[e], speed.min_speed);
+  return length;
 }
 
 /// The crossing time of every edge under a user speed: length / speed(e); `speed(e)` for the edge
-/// index e. \throws std::invalid_argument if a speed is not positive.
+/// index e. The lengths are turned into the times in place, as by `dihedral_travel_times()`.
+/// \throws std::invalid_argument if a speed is not positive.
 template <typename Speed>
-std::vector<double> mapped_travel_times(const std::vector<double>& length, const Speed& speed) {
-  std::vector<double> time(length.size());
+std::vector<double> mapped_travel_times(std::vector<double> length, const Speed& speed) {
   for (std::size_t e = 0; e < length.size(); ++e) {
     const double f = speed(static_cast<int>(e));
     if (!(f > 0)) throw std::invalid_argument("qmp: the speed of every edge must be positive");
-    time[e] = length[e] / f;
+    length[e] = length[e] / f;
   }
-  return time;
+  return length;
 }
 
 }  // namespace internal
