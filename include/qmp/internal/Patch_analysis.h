@@ -20,6 +20,7 @@
 #include <qmp/internal/Tracing_state.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,23 +28,27 @@
 namespace qmp {
 namespace internal {
 
-/// Stamped marks over vertices and halfedges, reused across regions without clearing.
+/// Stamped marks over vertices and faces, reused across regions without clearing, and the
+/// buffers of the boundary walk. There is no mark per halfedge: of the four halfedges per quad only
+/// the few on a region's boundary are ever marked, and an array for all would be the largest of the
+/// scratch (4 bytes per halfedge, 16 per quad).
 struct Analysis_scratch {
-  std::vector<unsigned> vertex_stamp, halfedge_stamp, face_stamp;
+  std::vector<unsigned> vertex_stamp, face_stamp;
   std::vector<int> vertex_count;
+  std::vector<int> sorted_boundary;  // the boundary halfedges of the region analysed, sorted
+  std::vector<char> walked;          // by position in sorted_boundary: met by the boundary walk
   unsigned stamp = 0;
 
   void reset(const Quad_topology& m) {
-    if (vertex_stamp.size() != static_cast<std::size_t>(m.number_of_vertices())) {
+    if (vertex_stamp.size() != static_cast<std::size_t>(m.number_of_vertices()) ||
+        face_stamp.size() != static_cast<std::size_t>(m.number_of_faces())) {
       vertex_stamp.assign(m.number_of_vertices(), 0);
       vertex_count.assign(m.number_of_vertices(), 0);
-      halfedge_stamp.assign(m.number_of_halfedges(), 0);
       face_stamp.assign(m.number_of_faces(), 0);
       stamp = 0;
     }
     if (++stamp == 0) {  // wrapped around: clear once every 2^32 regions
       std::fill(vertex_stamp.begin(), vertex_stamp.end(), 0);
-      std::fill(halfedge_stamp.begin(), halfedge_stamp.end(), 0);
       std::fill(face_stamp.begin(), face_stamp.end(), 0);
       stamp = 1;
     }
@@ -154,13 +159,22 @@ Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& face
       h = m.next[h];
     } while (h != h0);
   }
-  // Boundary loops and fans.
+  // Boundary loops and fans. Every halfedge the walk stops at is a boundary halfedge of a region
+  // face (the region is closed across the edges that do not separate); its place in the sorted
+  // boundary marks it walked.
+  s.sorted_boundary.assign(boundary.begin(), boundary.end());
+  std::sort(s.sorted_boundary.begin(), s.sorted_boundary.end());
+  s.walked.assign(boundary.size(), 0);
+  auto position = [&s](int h) {
+    return std::lower_bound(s.sorted_boundary.begin(), s.sorted_boundary.end(), h) - s.sorted_boundary.begin();
+  };
   for (int start : boundary) {
-    if (s.halfedge_stamp[start] == s.stamp) continue;
+    if (s.walked[position(start)]) continue;
     ++r.loops;
     int h = start;
     do {
-      s.halfedge_stamp[h] = s.stamp;
+      const auto at = position(h);
+      if (at < static_cast<std::ptrdiff_t>(s.sorted_boundary.size()) && s.sorted_boundary[at] == h) s.walked[at] = 1;
       int g = m.next[h], fan = 1;
       while (!separates(g)) {
         g = m.next[g ^ 1];
