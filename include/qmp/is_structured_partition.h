@@ -103,31 +103,43 @@ Partition_check check_partition(const Quad_topology& m, const std::vector<Label>
       return fail(out.str());
     }
   }
-  std::vector<int> region;
-  const int n = label_regions(m, differs, region);
-  std::vector<std::vector<int>> faces(n);
-  for (int f = 0; f < nf; ++f) faces[region[f]].push_back(f);
+  // The faces of each region, in increasing order, one region after the other: region r is
+  // faces_by_region[start[r]] to faces_by_region[start[r + 1] - 1] (one array for all regions, where
+  // a vector per region would hold up to twice its faces in capacity).
+  std::vector<int> faces_by_region(nf), start;
+  {
+    std::vector<int> region;
+    const int n = label_regions(m, differs, region);
+    start.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (int f = 0; f < nf; ++f) ++start[region[f] + 1];
+    for (int r = 0; r < n; ++r) start[r + 1] += start[r];
+    std::vector<int> placed(start.begin(), start.end() - 1);  // where the next face of each region goes
+    for (int f = 0; f < nf; ++f) faces_by_region[placed[region[f]]++] = f;
+  }
+  const int n = static_cast<int>(start.size()) - 1;
+  auto first_face = [&](int r) { return faces_by_region[start[r]]; };
   std::map<long long, int> region_of_patch;
   for (int r = 0; r < n; ++r) {
-    const long long id = static_cast<long long>(face_patch[faces[r].front()]);
+    const long long id = static_cast<long long>(face_patch[first_face(r)]);
     if (!region_of_patch.emplace(id, r).second) {
       std::ostringstream out;
-      out << "patch " << id << " is not connected (faces " << faces[region_of_patch[id]].front() << " and "
-          << faces[r].front() << ")";
+      out << "patch " << id << " is not connected (faces " << first_face(region_of_patch[id]) << " and "
+          << first_face(r) << ")";
       return fail(out.str());
     }
   }
   Analysis_scratch scratch;
   auto separates = [&](int h) { return differs(h >> 1); };
+  std::vector<int> faces;
   for (int r = 0; r < n; ++r) {
-    const Region_shape shape = analyse_region(m, faces[r], separates, scratch);
+    faces.assign(faces_by_region.begin() + start[r], faces_by_region.begin() + start[r + 1]);
+    const Region_shape shape = analyse_region(m, faces, separates, scratch);
     std::ostringstream out;
-    out << "patch " << face_patch[faces[r].front()] << " (face " << faces[r].front() << ", " << faces[r].size()
-        << " faces) ";
+    out << "patch " << face_patch[faces.front()] << " (face " << faces.front() << ", " << faces.size() << " faces) ";
     if (!shape.is_grid_disk()) return fail(out.str() + shape.describe());
     Grid grid;
     std::string why;
-    if (!extract_grid(m, faces[r], separates, scratch, grid, why)) return fail(out.str() + why);
+    if (!extract_grid(m, faces, separates, scratch, grid, why)) return fail(out.str() + why);
   }
   Partition_check ok;
   ok.patches = static_cast<std::size_t>(n);
