@@ -11,11 +11,13 @@
 #include <CGAL/Polyhedron_3.h>
 #include <CGAL/boost/graph/copy_face_graph.h>
 #include <CGAL/boost/graph/graph_traits_Polyhedron_3.h>
+#include <boost/property_map/function_property_map.hpp>
 
 #include <algorithm>
 #include <map>
 #include <numeric>
 #include <random>
+#include <type_traits>
 
 using namespace qmp_test;
 
@@ -307,6 +309,54 @@ TEST(MotorcycleGraph, PolyhedronGivesTheSameResultAsSurfaceMesh) {
   EXPECT_EQ(a.patches, b.patches);
   EXPECT_EQ(a.t_junctions, b.t_junctions);
   EXPECT_EQ(a.traced_edges, b.traced_edges);
+}
+
+// The graph reads the points through the vertex point map, keeping no copy: a map that gives each
+// point by value (computed, not stored in the mesh), and a Polyhedron (descriptor tables instead of
+// the mesh's own indices), give the same paths as the Surface_mesh's own map, with every stage of fc
+// (normals, lengths, the seed order, the cut's vertex order, the kink test of the removal).
+TEST(MotorcycleGraph, PointsByValueAndPolyhedronGiveTheSamePaths) {
+  using Polyhedron = CGAL::Polyhedron_3<Kernel>;
+  Mesh m;
+  qmp::make_bracket(m);
+  Polyhedron p;
+  CGAL::copy_face_graph(m, p);
+  const auto by_value = boost::make_function_property_map<Mesh::Vertex_index>([&m](Mesh::Vertex_index v) {
+    const Point& q = m.point(v);
+    return Point(q.x(), q.y(), q.z());
+  });
+  qmp::Motorcycle_graph<Mesh> own(m);
+  using By_value = std::decay_t<decltype(by_value)>;
+  qmp::Motorcycle_graph<Mesh, By_value> computed(m, CGAL::parameters::vertex_point_map(by_value));
+  qmp::Motorcycle_graph<Polyhedron> polyhedron(p);
+  static_assert(std::is_same_v<decltype(computed.point(0)), Point>, "a map by value gives points by value");
+  static_assert(std::is_same_v<decltype(own.point(0)), const Point&>, "the mesh's map gives references");
+  const auto np = qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true);
+  const qmp::Partition_statistics a = qmp::run_partition_stages(own, np);
+  const qmp::Partition_statistics b = qmp::run_partition_stages(computed, np);
+  const qmp::Partition_statistics c = qmp::run_partition_stages(polyhedron, np);
+  EXPECT_GT(a.paths, 0u);
+  for (const qmp::Partition_statistics& s : {b, c}) {
+    EXPECT_EQ(s.patches, a.patches);
+    EXPECT_EQ(s.t_junctions, a.t_junctions);
+    EXPECT_EQ(s.traced_edges, a.traced_edges);
+  }
+  EXPECT_EQ(computed.cost(), own.cost());
+  ASSERT_EQ(computed.number_of_paths(), own.number_of_paths());
+  for (std::size_t i = 0; i < own.number_of_paths(); ++i)
+    EXPECT_EQ(computed.tracing_state().paths[i].vertices, own.tracing_state().paths[i].vertices);
+  // the Polyhedron numbers vertices and paths its own way: its paths, as point sequences, are the same
+  auto point_paths = [](const auto& mg) {
+    std::vector<std::vector<Point>> result;
+    for (const auto& path : mg.tracing_state().paths) {
+      result.emplace_back();
+      for (int v : path.vertices) result.back().push_back(mg.point(v));
+    }
+    std::sort(result.begin(), result.end());
+    return result;
+  };
+  EXPECT_EQ(point_paths(polyhedron), point_paths(own));
+  EXPECT_DOUBLE_EQ(polyhedron.cost(), own.cost());  // summed in another order of the paths
 }
 
 TEST(MotorcycleGraph, OneCallFunctionWritesTheCallersMaps) {
