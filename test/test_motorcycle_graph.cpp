@@ -56,6 +56,20 @@ Mesh shuffled(const Mesh& m, unsigned seed) {
 
 std::vector<std::array<int, 3>> l_voxels() { return {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}; }
 
+// Two runs of the same stages on graphs numbered alike gave the same partition: counts, G_W and
+// every path vertex by vertex.
+template <typename MG1, typename MG2>
+void expect_same_paths(const qmp::Partition_statistics& a, const MG1& mg_a, const qmp::Partition_statistics& b,
+                       const MG2& mg_b) {
+  EXPECT_EQ(a.patches, b.patches);
+  EXPECT_EQ(a.t_junctions, b.t_junctions);
+  EXPECT_EQ(a.traced_edges, b.traced_edges);
+  EXPECT_EQ(mg_a.cost(), mg_b.cost());
+  ASSERT_EQ(mg_a.number_of_paths(), mg_b.number_of_paths());
+  for (std::size_t i = 0; i < mg_a.number_of_paths(); ++i)
+    EXPECT_EQ(mg_a.tracing_state().paths[i].vertices, mg_b.tracing_state().paths[i].vertices);
+}
+
 }  // namespace
 
 TEST(MotorcycleGraph, SubdividedCubeHasSixPatches) {
@@ -336,15 +350,13 @@ TEST(MotorcycleGraph, PointsByValueAndPolyhedronGiveTheSamePaths) {
   const qmp::Partition_statistics b = qmp::run_partition_stages(computed, np);
   const qmp::Partition_statistics c = qmp::run_partition_stages(polyhedron, np);
   EXPECT_GT(a.paths, 0u);
-  for (const qmp::Partition_statistics& s : {b, c}) {
-    EXPECT_EQ(s.patches, a.patches);
-    EXPECT_EQ(s.t_junctions, a.t_junctions);
-    EXPECT_EQ(s.traced_edges, a.traced_edges);
-  }
-  EXPECT_EQ(computed.cost(), own.cost());
-  ASSERT_EQ(computed.number_of_paths(), own.number_of_paths());
-  for (std::size_t i = 0; i < own.number_of_paths(); ++i)
-    EXPECT_EQ(computed.tracing_state().paths[i].vertices, own.tracing_state().paths[i].vertices);
+  EXPECT_TRUE(is_valid(own, m));
+  EXPECT_TRUE(is_valid(computed, m));
+  EXPECT_TRUE(is_valid(polyhedron, p));
+  EXPECT_EQ(c.patches, a.patches);
+  EXPECT_EQ(c.t_junctions, a.t_junctions);
+  EXPECT_EQ(c.traced_edges, a.traced_edges);
+  expect_same_paths(a, own, b, computed);
   // the Polyhedron numbers vertices and paths its own way: its paths, as point sequences, are the same
   auto point_paths = [](const auto& mg) {
     std::vector<std::vector<Point>> result;
@@ -403,13 +415,7 @@ TEST(MotorcycleGraph, WithoutRevalidationTheResultIsTheSame) {
       const auto np = qmp::parameters::method(method).remove_flat_paths(true);
       const qmp::Partition_statistics a = qmp::run_partition_stages(checked, np);
       const qmp::Partition_statistics b = qmp::run_partition_stages(trusted, np);
-      EXPECT_EQ(a.patches, b.patches);
-      EXPECT_EQ(a.t_junctions, b.t_junctions);
-      EXPECT_EQ(a.traced_edges, b.traced_edges);
-      EXPECT_EQ(checked.cost(), trusted.cost());
-      ASSERT_EQ(checked.number_of_paths(), trusted.number_of_paths());
-      for (std::size_t i = 0; i < checked.number_of_paths(); ++i)
-        EXPECT_EQ(checked.tracing_state().paths[i].vertices, trusted.tracing_state().paths[i].vertices);
+      expect_same_paths(a, checked, b, trusted);
       std::vector<int> la, lb;
       checked.patch_labels(la);
       trusted.patch_labels(lb);
