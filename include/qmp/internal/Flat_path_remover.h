@@ -29,15 +29,14 @@ class Flat_path_remover {
     double g = flipper_.total_cost();
     stats.cost_before = g;
     std::vector<char> tried(s_.paths.size(), 0);
-    // F(W) of every path, updated for the paths a kept removal changed, and the paths to try by
-    // decreasing F(W), ties by increasing path (an entry is current while its path's version is)
-    std::vector<double> cost(s_.paths.size());
+    // The paths to try by decreasing F(W), ties by increasing path; a kept removal queues the paths
+    // it changed again, with their new F(W) (an entry is current while its path's version is).
     std::vector<unsigned> version(s_.paths.size(), 0);
     std::priority_queue<Queued> queue;
     auto enqueue = [&](std::size_t p) {
-      cost[p] = options.cost(m_, s_.paths[p], flipper_.theta());
+      const double cost = options.cost(m_, s_.paths[p], flipper_.theta());
       ++version[p];
-      if (cost[p] > options.eta && !tried[p]) queue.push(Queued{cost[p], static_cast<int>(p), version[p]});
+      if (cost > options.eta && !tried[p]) queue.push(Queued{cost, static_cast<int>(p), version[p]});
     };
     for (std::size_t p = 0; p < s_.paths.size(); ++p) enqueue(p);
     // what the removals read: kept up to date by commit_keeping_index(), restored by undo()
@@ -74,8 +73,7 @@ class Flat_path_remover {
       }
       if (keep) {
         s_.for_each_changed_path([&](int p) {
-          if (static_cast<std::size_t>(p) >= cost.size()) {
-            cost.resize(p + 1);
+          if (static_cast<std::size_t>(p) >= tried.size()) {
             tried.resize(p + 1, 0);
             version.resize(p + 1, 0);
           }
