@@ -244,6 +244,51 @@ TEST(MotorcycleGraph, CanonicalUnderRelabelling) {
   }
 }
 
+// Under `Constant_speed` the engine queues its events by time step; a speed map that crosses every
+// edge in exactly one unit of double time (the speed of an edge is its own length) goes through
+// the general heap. Both must move the particles in the same order: the same paths, vertex by
+// vertex, with the same times and ends, from extraordinary seeds and from feature curves, whose
+// particles leave at time 0 as well.
+TEST(MotorcycleGraph, TimeStepsAndTheHeapTraceTheSamePaths) {
+  std::vector<Mesh> meshes(2);
+  qmp::make_bracket(meshes[0]);
+  qmp::make_polycube(meshes[1], l_voxels(), 3);
+  if (!shared_meshes().empty()) {
+    for (const char* f : {"paper/rockerarm.obj", "stress/dragon.obj", "stress/two_spheres.obj", "cad/casting.obj",
+                          "boundary/aquadom.obj"}) {
+      meshes.emplace_back();
+      qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
+    }
+  }
+  for (Mesh& m : meshes) {
+    for (const bool with_features : {false, true}) {
+      qmp::Motorcycle_graph<Mesh> steps(m), heap(m);
+      std::vector<Point> points(m.points().begin(), m.points().end());
+      const std::vector<double> length = qmp::internal::edge_lengths(heap.topology(), points);
+      auto unit_time = m.add_property_map<Mesh::Edge_index, double>("e:unit_time", 1.0).first;
+      for (Mesh::Edge_index e : edges(m)) unit_time[e] = length[static_cast<std::size_t>(e)];
+      for (qmp::Motorcycle_graph<Mesh>* mg : {&steps, &heap}) {
+        mg->add_extraordinary_seeds();
+        if (with_features) mg->add_feature_curves();
+      }
+      steps.trace();
+      heap.trace(qmp::speed_from_map(unit_time));
+      m.remove_property_map(unit_time);
+      const auto &a = steps.tracing_state().paths, &b = heap.tracing_state().paths;
+      ASSERT_EQ(a.size(), b.size()) << num_faces(m) << " faces";
+      std::size_t vertices_on_paths = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a[i].vertices, b[i].vertices) << "path " << i << " of " << num_faces(m) << " faces";
+        EXPECT_EQ(a[i].times, b[i].times) << "path " << i;
+        EXPECT_EQ(a[i].end, b[i].end) << "path " << i;
+        vertices_on_paths += a[i].vertices.size();
+      }
+      EXPECT_GT(vertices_on_paths, a.size()) << "particles moved";
+      EXPECT_EQ(steps.statistics().patches, heap.statistics().patches);
+    }
+  }
+}
+
 TEST(MotorcycleGraph, RefinementGivesTheRefinedGraph) {
   std::vector<Mesh> meshes(3);
   qmp::make_bracket(meshes[0], 2);

@@ -466,8 +466,10 @@ class Motorcycle_graph {
   }
 
   /// `is_feature_edge(e, rho)` of every edge, by edge index (1 for a feature edge); computed on
-  /// first use for a given `rho` and kept until it is asked for another.
-  const std::vector<char>& feature_edges(double rho) const { return feature_edges(rho, false); }
+  /// first use for a given `rho` and kept until it is asked for another. Asked before
+  /// `dihedral_angles()`, the face normals they are decided on are kept for the angles: one pass
+  /// over the faces serves both.
+  const std::vector<char>& feature_edges(double rho) const { return feature_edges(rho, true); }
   /// @}
 
   /// \name Access to the internal numbering (vertex and face indices of the index maps)
@@ -570,8 +572,8 @@ class Motorcycle_graph {
   }
 
   // The face normals that the dihedral angles and the feature edges are computed from. They are
-  // released once used, except when the feature edges are computed for `feature_coverage()`,
-  // which asks for the dihedral angles next: then one pass over the faces serves both.
+  // released once used, except when the feature edges are computed before the dihedral angles
+  // (`feature_coverage()`, and the fc pipeline's first stage): then one pass over the faces serves both.
   const std::vector<typename GeomTraits::Vector_3>& face_normals() const {
     if (normals_.empty()) normals_ = internal::face_normals(topology_, vertex_points(), traits_);
     return normals_;

@@ -24,7 +24,7 @@ namespace qmp {
 /// The stages of `partition_quad_mesh()`, as its visitor sees them.
 enum class Partition_stage {
   validation,       ///< the input is validated and its connectivity copied (`Motorcycle_graph`'s constructor)
-  dihedral_angles,  ///< theta of every edge (methods sc, pf, fc)
+  dihedral_angles,  ///< theta of every edge (methods sc, pf, fc), and for fc the feature edges
   seeds,            ///< particles on the edges of extraordinary vertices
   feature_curves,   ///< feature curves extracted and added as paths (fc)
   trace,            ///< motorcycle tracing, constant speed (mcg) or speed control
@@ -124,7 +124,12 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
   };
 
   mg.clear_paths();
-  if (method != Method::mcg) stage(Partition_stage::dihedral_angles, [&] { mg.dihedral_angles(); });
+  if (method != Method::mcg)
+    stage(Partition_stage::dihedral_angles, [&] {
+      // fc decides its feature edges on the same face normals as the angles, in one pass
+      if (method == Method::fc) mg.feature_edges(internal::Feature_curve_parameters::from(np).rho);
+      mg.dihedral_angles();
+    });
   stage(Partition_stage::seeds, [&] { mg.add_extraordinary_seeds(); });
   if (method == Method::fc) stage(Partition_stage::feature_curves, [&] { mg.add_feature_curves(np); });
   stage(Partition_stage::trace, [&] {

@@ -6,8 +6,11 @@
 #include <qmp/internal/Tracing_state.h>
 #include <qmp/motorcycle_tracing.h>
 
+#include <CGAL/assertions.h>
 #include <boost/heap/d_ary_heap.hpp>
 
+#include <algorithm>
+#include <type_traits>
 #include <vector>
 
 namespace qmp {
@@ -45,18 +48,22 @@ class Tracing_engine {
 
   /// Moves every launched particle until all have stopped.
   void run() {
-    while (!queue_.empty()) {
-      const Event top = queue_.top();
-      queue_.pop();
-      if (!is_current(top)) continue;
-      group_.clear();
-      group_.push_back(top.particle);
-      while (!queue_.empty() && queue_.top().time == top.time && queue_.top().vertex == top.vertex) {
-        const Event e = queue_.top();
+    if constexpr (unit_steps) {
+      run_by_time_steps();
+    } else {
+      while (!queue_.empty()) {
+        const Event top = queue_.top();
         queue_.pop();
-        if (is_current(e)) group_.push_back(e.particle);
+        if (!is_current(top)) continue;
+        group_.clear();
+        group_.push_back(top.particle);
+        while (!queue_.empty() && queue_.top().time == top.time && queue_.top().vertex == top.vertex) {
+          const Event e = queue_.top();
+          queue_.pop();
+          if (is_current(e)) group_.push_back(e.particle);
+        }
+        arrive(top.vertex, top.time);
       }
-      arrive(top.vertex, top.time);
     }
   }
 
@@ -81,6 +88,43 @@ class Tracing_engine {
       return a.particle > b.particle;
     }
   };
+
+  // Under `Constant_speed` every edge takes one unit of time, so the particles that go on at time t
+  // all arrive at t + 1: the queue is a bucket per time step, sorted by (vertex, particle) when its
+  // turn comes, which is the order of the heap (the heap keeps the launches, whose times vary).
+  static constexpr bool unit_steps = std::is_same_v<SpeedPolicy, Constant_speed>;
+
+  void run_by_time_steps() {
+    while (!queue_.empty() || !next_step_.empty()) {
+      Time t = next_step_.empty() ? queue_.top().time : next_step_time_;
+      if (!queue_.empty() && queue_.top().time < t) t = queue_.top().time;
+      step_.clear();
+      if (!next_step_.empty() && next_step_time_ == t) step_.swap(next_step_);
+      for (; !queue_.empty() && queue_.top().time == t; queue_.pop()) step_.push_back(queue_.top());
+      std::sort(step_.begin(), step_.end(), [](const Event& a, const Event& b) {
+        return a.vertex != b.vertex ? a.vertex < b.vertex : a.particle < b.particle;
+      });
+      next_step_time_ = t + 1;
+      for (std::size_t i = 0; i < step_.size();) {
+        const Event top = step_[i++];
+        if (!is_current(top)) continue;
+        group_.clear();
+        group_.push_back(top.particle);
+        for (; i < step_.size() && step_[i].vertex == top.vertex; ++i)
+          if (is_current(step_[i])) group_.push_back(step_[i].particle);
+        arrive(top.vertex, t);
+      }
+    }
+  }
+
+  void push(const Event& e) {
+    if constexpr (unit_steps) {
+      CGAL_assertion(e.time == next_step_time_);
+      next_step_.push_back(e);
+    } else {
+      queue_.push(e);
+    }
+  }
 
   bool is_current(const Event& e) const {
     const Particle& p = particles_[e.particle];
@@ -121,7 +165,7 @@ class Tracing_engine {
     particle.arrival = t + speed_.travel_time(h);
     ++particle.leg;
     state_.in_flight[h] = p;
-    queue_.push(Event{particle.arrival, mesh_.target[h], p, particle.leg});
+    push(Event{particle.arrival, mesh_.target[h], p, particle.leg});
   }
 
   void arrive(int v, Time t) {
@@ -182,6 +226,8 @@ class Tracing_engine {
   std::vector<Particle> particles_;
   boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> queue_;
   std::vector<int> group_, arrivals_;
+  std::vector<Event> step_, next_step_;  // unit_steps: the events of the time step and of the next one
+  Time next_step_time_ = 0;
 };
 
 }  // namespace internal
