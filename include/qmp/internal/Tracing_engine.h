@@ -53,16 +53,10 @@ class Tracing_engine {
     } else {
       while (!queue_.empty()) {
         const Event top = queue_.top();
-        queue_.pop();
-        if (!is_current(top)) continue;
-        group_.clear();
-        group_.push_back(top.particle);
-        while (!queue_.empty() && queue_.top().time == top.time && queue_.top().vertex == top.vertex) {
-          const Event e = queue_.top();
-          queue_.pop();
-          if (is_current(e)) group_.push_back(e.particle);
-        }
-        arrive(top.vertex, top.time);
+        step_.clear();
+        for (; !queue_.empty() && queue_.top().time == top.time && queue_.top().vertex == top.vertex; queue_.pop())
+          step_.push_back(queue_.top());
+        arrive_together(step_.data(), step_.data() + step_.size(), top.time);
       }
     }
   }
@@ -96,30 +90,36 @@ class Tracing_engine {
 
   void run_by_time_steps() {
     while (!queue_.empty() || !next_step_.empty()) {
-      Time t = next_step_.empty() ? queue_.top().time : next_step_time_;
+      Time t = next_step_.empty() ? queue_.top().time : next_step_.front().time;
       if (!queue_.empty() && queue_.top().time < t) t = queue_.top().time;
       step_.clear();
-      if (!next_step_.empty() && next_step_time_ == t) step_.swap(next_step_);
+      if (!next_step_.empty() && next_step_.front().time == t) step_.swap(next_step_);
       for (; !queue_.empty() && queue_.top().time == t; queue_.pop()) step_.push_back(queue_.top());
       std::sort(step_.begin(), step_.end(), [](const Event& a, const Event& b) {
         return a.vertex != b.vertex ? a.vertex < b.vertex : a.particle < b.particle;
       });
-      next_step_time_ = t + 1;
-      for (std::size_t i = 0; i < step_.size();) {
-        const Event top = step_[i++];
-        if (!is_current(top)) continue;
-        group_.clear();
-        group_.push_back(top.particle);
-        for (; i < step_.size() && step_[i].vertex == top.vertex; ++i)
-          if (is_current(step_[i])) group_.push_back(step_[i].particle);
-        arrive(top.vertex, t);
+      for (const Event *first = step_.data(), *end = first + step_.size(); first != end;) {
+        const Event* last = first;
+        while (last != end && last->vertex == first->vertex) ++last;
+        arrive_together(first, last, t);
+        first = last;
       }
     }
   }
 
+  // The events [first, last), all at one vertex and time t: the particles still on the edges they
+  // were queued for arrive there together.
+  void arrive_together(const Event* first, const Event* last, Time t) {
+    const int v = first->vertex;
+    group_.clear();
+    for (; first != last; ++first)
+      if (is_current(*first)) group_.push_back(first->particle);
+    if (!group_.empty()) arrive(v, t);
+  }
+
   void push(const Event& e) {
     if constexpr (unit_steps) {
-      CGAL_assertion(e.time == next_step_time_);
+      CGAL_assertion(next_step_.empty() || e.time == next_step_.front().time);
       next_step_.push_back(e);
     } else {
       queue_.push(e);
@@ -226,8 +226,8 @@ class Tracing_engine {
   std::vector<Particle> particles_;
   boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> queue_;
   std::vector<int> group_, arrivals_;
-  std::vector<Event> step_, next_step_;  // unit_steps: the events of the time step and of the next one
-  Time next_step_time_ = 0;
+  std::vector<Event> step_;       // the events of one (time, vertex), or with unit_steps of one time step
+  std::vector<Event> next_step_;  // unit_steps: the events of the next time step
 };
 
 }  // namespace internal
