@@ -1,5 +1,7 @@
 // The cut stage's choice of the regions to analyse (`internal::regions_to_analyse()`, from the
-// boundary loops of the paths): checked against labelling and analysing every region.
+// boundary loops of the paths): checked against labelling and analysing every region. The
+// statistics count patches on the same loops and junctions on the path steps: checked against a
+// flood and a pass over every vertex.
 #include "test_support.h"
 
 #include <qmp/IO/read_quad_mesh.h>
@@ -28,19 +30,26 @@ std::vector<std::vector<int>> all_regions(const internal::Quad_topology& m, cons
 
 // Checks the selection on the paths of `mg`: either it declines (false), or it returns actual
 // regions, in label order, among them every region that is not a grid disk. Returns whether it
-// selected (true) and, in `selected`, how many regions.
+// selected (true) and, in `selected`, how many regions. The count of the regions from the same
+// loops (`count_regions()`, the patches of the statistics) is the number of regions, or -1 when the
+// selection declines.
 template <typename MG>
 ::testing::AssertionResult selection_is_sound(const MG& mg, bool& decided, std::size_t& selected) {
   const internal::Quad_topology& m = mg.topology();
-  internal::Tracing_state s = mg.tracing_state();  // a copy: the selection borrows `in_flight`
+  const internal::Tracing_state& s = mg.tracing_state();
   internal::Region_checker checker(m, s);
   std::vector<std::vector<int>> chosen;
   decided = internal::regions_to_analyse(m, s, checker, chosen);
   selected = chosen.size();
-  if (s.in_flight != mg.tracing_state().in_flight)
-    return ::testing::AssertionFailure() << "the marks in in_flight were not taken back";
-  if (!decided) return ::testing::AssertionSuccess();
   const std::vector<std::vector<int>> regions = all_regions(m, s);
+  const int counted = internal::count_regions(m, s);
+  if (counted != (decided ? static_cast<int>(regions.size()) : -1))
+    return ::testing::AssertionFailure() << "count_regions() gives " << counted << " for " << regions.size()
+                                         << " regions (selection " << (decided ? "made" : "declined") << ")";
+  if (mg.statistics().patches != regions.size())
+    return ::testing::AssertionFailure() << "the statistics count " << mg.statistics().patches << " patches for "
+                                         << regions.size() << " regions";
+  if (!decided) return ::testing::AssertionSuccess();
   std::vector<std::vector<int>> defective;
   internal::Region_checker full(m, s);
   for (const std::vector<int>& r : regions)
@@ -58,6 +67,29 @@ template <typename MG>
       return ::testing::AssertionFailure() << "the region of face " << d.front() << " (" << d.size()
                                            << " faces) is not a grid disk and was not selected";
   return ::testing::AssertionSuccess();
+}
+
+// The junctions of the statistics (counted on the path steps) against a pass over every vertex.
+template <typename MG>
+::testing::AssertionResult junctions_match_every_vertex(const MG& mg) {
+  const internal::Quad_topology& m = mg.topology();
+  const internal::Tracing_state& s = mg.tracing_state();
+  std::size_t t_junctions = 0, plus_junctions = 0, extraordinary = 0;
+  for (int v = 0; v < m.number_of_vertices(); ++v) {
+    extraordinary += m.is_extraordinary(v);
+    if (!m.is_regular_interior(v)) continue;
+    int traced = 0, h = m.out[v];
+    for (int k = 0; k < 4; ++k, h = m.next_around_source(h)) traced += s.edge_path[h >> 1] != -1;
+    t_junctions += traced == 3;
+    plus_junctions += traced == 4;
+  }
+  const qmp::Partition_statistics st = mg.statistics();
+  if (st.t_junctions == t_junctions && st.plus_junctions == plus_junctions &&
+      st.extraordinary_vertices == extraordinary)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "statistics: " << st.t_junctions << " T, " << st.plus_junctions << " +, "
+                                       << st.extraordinary_vertices << " extraordinary; every vertex: " << t_junctions
+                                       << ", " << plus_junctions << ", " << extraordinary;
 }
 
 }  // namespace
@@ -136,9 +168,11 @@ TEST(RegionSelection, SharedMeshesAfterEachTracing) {
       bool decided = false;
       std::size_t selected = 0;
       EXPECT_TRUE(selection_is_sound(mg, decided, selected)) << entry.path() << " variant " << variant;
+      EXPECT_TRUE(junctions_match_every_vertex(mg)) << entry.path() << " variant " << variant;
       decided_count += decided;
       mg.cut_non_disk_regions();
       EXPECT_TRUE(selection_is_sound(mg, decided, selected)) << entry.path() << " after the cuts";
+      EXPECT_TRUE(junctions_match_every_vertex(mg)) << entry.path() << " variant " << variant << " after the cuts";
       EXPECT_TRUE(decided && selected == 0) << entry.path() << ": after the cuts, every region is a grid disk";
     }
   }

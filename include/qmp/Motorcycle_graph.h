@@ -392,21 +392,30 @@ class Motorcycle_graph {
 
   Partition_statistics statistics() const {
     Partition_statistics s;
-    cached_labels();
-    s.patches = patch_count_;
+    s.patches = patch_count();
     s.paths = number_of_paths();
     for (const internal::Path_record& p : state_.paths) {
       if (p.kind == Path_kind::cut) ++s.cut_paths;
       s.traced_edges += p.number_of_edges();
     }
-    for (int v = 0; v < topology_.number_of_vertices(); ++v) {
-      if (topology_.is_extraordinary(v)) ++s.extraordinary_vertices;
-      if (!topology_.is_regular_interior(v)) continue;
-      int traced = 0, h = topology_.out[v];
-      for (int k = 0; k < 4; ++k, h = topology_.next_around_source(h)) traced += state_.edge_path[h >> 1] != -1;
-      if (traced == 3) ++s.t_junctions;
-      if (traced == 4) ++s.plus_junctions;
-    }
+    s.extraordinary_vertices = extraordinary_vertex_count();
+    // A junction has three or four path edges, so it is an end of a path edge: the path steps are
+    // walked instead of the mesh's vertices. Each vertex is counted at its smallest path edge, which
+    // is a step of one path only (an edge is on at most one path).
+    for (const internal::Path_record& p : state_.paths)
+      for (std::size_t k = 1; k < p.vertices.size(); ++k)
+        for (const int v : {p.vertices[k - 1], p.vertices[k]}) {
+          if (!topology_.is_regular_interior(v)) continue;
+          int traced = 0, smallest = topology_.number_of_edges(), h = topology_.out[v];
+          for (int i = 0; i < 4; ++i, h = topology_.next_around_source(h))
+            if (state_.edge_path[h >> 1] != -1) {
+              ++traced;
+              smallest = std::min(smallest, h >> 1);
+            }
+          if (traced < 3 || smallest != (topology_.halfedge(p.vertices[k - 1], p.vertices[k]) >> 1)) continue;
+          if (traced == 3) ++s.t_junctions;
+          if (traced == 4) ++s.plus_junctions;
+        }
     return s;
   }
 
@@ -560,8 +569,8 @@ class Motorcycle_graph {
     return std::move(length_);
   }
 
-  // The patch of each face for the current paths, flooded once per change of the paths (the
-  // recorder's snapshots, the statistics and the tool's output all ask for them).
+  // The patch of each face for the current paths, flooded once per change of the paths and kept
+  // (`patch_labels()`, the tool's output; the statistics count the patches without them).
   const std::vector<int>& cached_labels() const {
     if (!labels_valid_) {
       patch_count_ = static_cast<std::size_t>(internal::label_regions(
@@ -569,6 +578,27 @@ class Motorcycle_graph {
       labels_valid_ = true;
     }
     return labels_;
+  }
+
+  // The number of patches: from the labels when they are flooded already, else counted on the
+  // boundary loops of the paths (`internal::count_regions()`), which visits the faces of the regions
+  // that may not be grid disks only; a flood of the whole mesh when the loops cannot tell.
+  std::size_t patch_count() const {
+    if (!labels_valid_) {
+      const int n = internal::count_regions(topology_, state_);
+      if (n >= 0) return static_cast<std::size_t>(n);
+      cached_labels();
+    }
+    return patch_count_;
+  }
+
+  // The extraordinary vertices of the mesh, counted on first use (the paths do not change them).
+  std::size_t extraordinary_vertex_count() const {
+    if (extraordinary_count_ == std::size_t(-1)) {
+      extraordinary_count_ = 0;
+      for (int v = 0; v < topology_.number_of_vertices(); ++v) extraordinary_count_ += topology_.is_extraordinary(v);
+    }
+    return extraordinary_count_;
   }
 
   // The face normals that the dihedral angles and the feature edges are computed from. They are
@@ -631,6 +661,7 @@ class Motorcycle_graph {
   mutable std::vector<int> labels_;  // patch of each face, valid while labels_valid_
   mutable std::size_t patch_count_ = 0;
   mutable bool labels_valid_ = false;
+  mutable std::size_t extraordinary_count_ = std::size_t(-1);  // extraordinary_vertex_count(), on first use
   std::vector<internal::Feature_curve_record> feature_curves_;
   bool seeded_ = false;
   Flip_statistics last_flip_;

@@ -40,18 +40,30 @@
 
 namespace qmp {
 
+namespace internal {
+
+// `dihedral_angle_exceeds()` with the cosine of its bound given: the loops over every edge take the
+// cosine once.
+template <typename GeomTraits>
+bool angle_cosine_below(const typename GeomTraits::Vector_3& n1, const typename GeomTraits::Vector_3& n2,
+                        double cos_bound, const GeomTraits& traits) {
+  using FT = typename GeomTraits::FT;
+  const FT dot = traits.compute_scalar_product_3_object()(n1, n2);
+  const FT sq = traits.compute_squared_length_3_object()(n1) * traits.compute_squared_length_3_object()(n2);
+  const double c = cos_bound;
+  // angle > bound  <=>  cos(angle) < c  <=>  dot < c |n1||n2|
+  if (c >= 0) return dot < 0 || CGAL::compare(dot * dot, FT(c * c) * sq) == CGAL::SMALLER;
+  return dot < 0 && CGAL::compare(dot * dot, FT(c * c) * sq) == CGAL::LARGER;
+}
+
+}  // namespace internal
+
 /// Whether the angle between the (non-null) vectors `n1` and `n2` exceeds `bound` (radians, in
 /// [0, pi]), decided on the sign and the square of the cosine, without square root or arccosine.
 template <typename GeomTraits>
 bool dihedral_angle_exceeds(const typename GeomTraits::Vector_3& n1, const typename GeomTraits::Vector_3& n2,
                             double bound, const GeomTraits& traits) {
-  using FT = typename GeomTraits::FT;
-  const FT dot = traits.compute_scalar_product_3_object()(n1, n2);
-  const FT sq = traits.compute_squared_length_3_object()(n1) * traits.compute_squared_length_3_object()(n2);
-  const double c = std::cos(bound);
-  // angle > bound  <=>  cos(angle) < c  <=>  dot < c |n1||n2|
-  if (c >= 0) return dot < 0 || CGAL::compare(dot * dot, FT(c * c) * sq) == CGAL::SMALLER;
-  return dot < 0 && CGAL::compare(dot * dot, FT(c * c) * sq) == CGAL::LARGER;
+  return internal::angle_cosine_below(n1, n2, std::cos(bound), traits);
 }
 
 namespace internal {
@@ -177,11 +189,12 @@ template <typename GeomTraits>
 std::vector<char> sharp_edges(const Quad_topology& m, const std::vector<typename GeomTraits::Vector_3>& normals,
                               double rho, const GeomTraits& traits) {
   std::vector<char> sharp(m.number_of_edges(), 0);
+  const double cos_rho = std::cos(rho);
   for (int e = 0; e < m.number_of_edges(); ++e) {
     if (m.is_border_edge(e)) continue;
     const auto &n1 = normals[m.face[2 * e]], &n2 = normals[m.face[2 * e + 1]];
     if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) continue;
-    sharp[e] = dihedral_angle_exceeds(n1, n2, rho, traits) ? 1 : 0;
+    sharp[e] = angle_cosine_below(n1, n2, cos_rho, traits) ? 1 : 0;
   }
   return sharp;
 }

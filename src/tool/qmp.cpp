@@ -33,6 +33,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #ifdef QMP_WITH_BSPLINE
 #include "fit_command.h"
 #endif
@@ -358,9 +362,23 @@ int run_example(const std::vector<std::string>& args) {
   return 0;
 }
 
+// A run allocates and frees arrays of the mesh's size stage after stage. glibc maps each block
+// above its mmap threshold (128 KiB, raised as such blocks are freed, to 32 MiB at most) afresh and
+// unmaps it on free, so each stage pays the kernel again for the pages the last one gave back: on
+// a million quads, a sixth of the wall time on our virtualised test machine. The tool keeps its
+// memory instead: every block comes from the heap, freed ones are reused and none is given back
+// before exit (the peak grew by about 1 % at 1.5M quads).
+void keep_freed_memory_for_reuse() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, -1);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory_for_reuse();
   std::vector<std::string> args = split_option_values(std::vector<std::string>(argv + 1, argv + argc));
   try {
     if (args.empty()) {

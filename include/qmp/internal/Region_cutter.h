@@ -204,10 +204,10 @@ struct Region_cutter {
 /// counted). Every other loop, and every irregular vertex with no separating edge around it, marks
 /// its region as one to analyse; those regions are flooded (and the loops found in them not counted).
 /// When the counted grids and the flooded regions make up every face, the flooded regions are all
-/// the regions that can have a defect. They are returned as `label_regions()` would number them: by
-/// smallest face, each region's faces in increasing order.
-inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Region_checker& checker,
-                               std::vector<std::vector<int>>& result) {
+/// the regions that can have a defect. They are returned in the order they were flooded, and
+/// `grid_disks` gets the number of the other regions, the grid disks counted on their loops.
+inline bool find_regions_to_analyse(const Quad_topology& m, const Tracing_state& state, Region_checker& checker,
+                                    std::vector<std::vector<int>>& result, std::size_t& grid_disks) {
   auto separates = [&](int h) { return checker.separates_edge(Quad_topology::edge(h)); };
   std::vector<int> starts, seeds;  // a halfedge of each loop (with repetitions), faces of suspect regions
   for (int v = 0; v < m.number_of_vertices(); ++v) {
@@ -229,20 +229,16 @@ inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Reg
       for (int g : {h, h ^ 1})
         if (m.face[g] != Quad_topology::null) starts.push_back(g);
     }
-  // Loops are marked visited in `state.in_flight` (-1 for every halfedge between two traces, so
-  // free here), and the marks taken back at the end.
-  constexpr int visited = -2;
-  std::vector<std::pair<int, int>> marked;       // halfedge, its value before
-  std::vector<std::pair<int, long long>> grids;  // a face of each loop counted as a grid, its faces
+  std::vector<bool> visited(m.number_of_halfedges(), false);  // the halfedges of the loops walked
+  std::vector<std::pair<int, long long>> grids;               // a face of each loop counted as a grid, its faces
   std::vector<int> loop_vertices, corners;
   for (int start : starts) {
-    if (state.in_flight[start] == visited) continue;
+    if (visited[start]) continue;
     loop_vertices.clear();
     corners.clear();
     int concave = 0, n = 0, h = start;
     do {
-      marked.emplace_back(h, state.in_flight[h]);
-      state.in_flight[h] = visited;
+      visited[h] = true;
       loop_vertices.push_back(m.target[h]);
       int g = m.next[h], fan = 1;
       while (!separates(g)) {
@@ -271,20 +267,45 @@ inline bool regions_to_analyse(const Quad_topology& m, Tracing_state& state, Reg
     else
       seeds.push_back(m.face[start]);
   }
-  for (auto it = marked.rbegin(); it != marked.rend(); ++it) state.in_flight[it->first] = it->second;
   long long covered = 0;
+  std::size_t counted = 0;
   result.clear();
   if (!seeds.empty()) {
     result = checker.regions_of(seeds);
     for (const std::vector<int>& r : result) covered += static_cast<long long>(r.size());
   }
   for (const std::pair<int, long long>& g : grids)
-    if (seeds.empty() || !checker.in_last_regions(g.first)) covered += g.second;
+    if (seeds.empty() || !checker.in_last_regions(g.first)) {
+      covered += g.second;
+      ++counted;
+    }
   if (covered != m.number_of_faces()) return false;
+  grid_disks = counted;
+  return true;
+}
+
+/// The regions of `find_regions_to_analyse()` as `label_regions()` would number them: by smallest
+/// face, each region's faces in increasing order.
+inline bool regions_to_analyse(const Quad_topology& m, const Tracing_state& state, Region_checker& checker,
+                               std::vector<std::vector<int>>& result) {
+  std::size_t grid_disks = 0;
+  if (!find_regions_to_analyse(m, state, checker, result, grid_disks)) return false;
   for (std::vector<int>& r : result) std::sort(r.begin(), r.end());
   std::sort(result.begin(), result.end(),
             [](const std::vector<int>& a, const std::vector<int>& b) { return a.front() < b.front(); });
   return true;
+}
+
+/// The number of regions of the current paths, from `find_regions_to_analyse()`: the grid disks counted on
+/// their loops and the regions it floods, without a flood of the whole mesh. -1 when they do not
+/// account for every face (a closed component without paths, say): then only `label_regions()` can
+/// tell.
+inline int count_regions(const Quad_topology& m, const Tracing_state& state) {
+  Region_checker checker(m, state);
+  std::vector<std::vector<int>> flooded;
+  std::size_t grid_disks = 0;
+  if (!find_regions_to_analyse(m, state, checker, flooded, grid_disks)) return -1;
+  return static_cast<int>(flooded.size() + grid_disks);
 }
 
 /// Cuts every region of the current paths that is not an m x n grid disk. `prefer` orders paths
