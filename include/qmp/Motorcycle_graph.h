@@ -530,6 +530,7 @@ class Motorcycle_graph {
     labels_valid_ = false;
     const Seed_order seed_order{this};
     internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
+    engine.reserve(pending_.size());
     for (const internal::Pending_particle& p : pending_)
       engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
     pending_.clear();

@@ -8,7 +8,8 @@
 /// and gives the canonical motorcycle graph; the speed-controlled variant of the paper is the same
 /// engine with another policy. The queue is a `boost::heap::d_ary_heap`; under `Constant_speed`,
 /// where every particle that goes on arrives one step later, the events of each time step are
-/// gathered in one array and sorted, which takes them in the heap's order at a fraction of its cost.
+/// gathered in one array and sorted, and the launches sorted once, which takes them in the heap's
+/// order at a fraction of its cost.
 ///
 /// Rules, for a particle arriving at vertex v at time T along edge e:
 ///  - if a particle left v along e before and is still on e (they meet inside e), both stop; e joins

@@ -248,6 +248,7 @@ class Path_flipper {
     }
     {
       Tracing_engine<SpeedPolicy, SeedOrder> engine(m_, s_, speed_, prefer_);
+      engine.reserve(launches.size());
       for (const Launch& l : launches) engine.launch(l.path, l.halfedge, static_cast<Time>(l.departure));
       engine.run();
     }

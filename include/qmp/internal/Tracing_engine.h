@@ -43,12 +43,20 @@ class Tracing_engine {
     particles_.push_back(Particle{path, h, departure, departure + speed_.travel_time(h), 0, true});
     const int p = static_cast<int>(particles_.size()) - 1;
     state_.in_flight[h] = p;
-    queue_.push(Event{particles_[p].arrival, mesh_.target[h], p, 0});
+    const Event arrival{particles_[p].arrival, mesh_.target[h], p, 0};
+    if constexpr (unit_steps)
+      launches_.push_back(arrival);
+    else
+      queue_.push(arrival);
   }
 
-  /// Moves every launched particle until all have stopped.
+  /// Room for `n` particles: the number of launches to come, when the caller knows it.
+  void reserve(std::size_t n) { particles_.reserve(n); }
+
+  /// Moves every launched particle until all have stopped. Every launch comes before.
   void run() {
     if constexpr (unit_steps) {
+      std::sort(launches_.begin(), launches_.end(), [](const Event& a, const Event& b) { return Later()(b, a); });
       run_by_time_steps();
     } else {
       while (!queue_.empty()) {
@@ -85,16 +93,19 @@ class Tracing_engine {
 
   // Under `Constant_speed` every edge takes one unit of time, so the particles that go on at time t
   // all arrive at t + 1: the queue is a bucket per time step, sorted by (vertex, particle) when its
-  // turn comes, which is the order of the heap (the heap keeps the launches, whose times vary).
+  // turn comes, which is the order of the heap. The launches, whose times vary, are sorted once in
+  // that order and merged in (no heap: all of them come before the run).
   static constexpr bool unit_steps = std::is_same_v<SpeedPolicy, Constant_speed>;
 
   void run_by_time_steps() {
-    while (!queue_.empty() || !next_step_.empty()) {
-      Time t = next_step_.empty() ? queue_.top().time : next_step_.front().time;
-      if (!queue_.empty() && queue_.top().time < t) t = queue_.top().time;
+    std::size_t next_launch = 0;
+    while (next_launch != launches_.size() || !next_step_.empty()) {
+      Time t = next_step_.empty() ? launches_[next_launch].time : next_step_.front().time;
+      if (next_launch != launches_.size() && launches_[next_launch].time < t) t = launches_[next_launch].time;
       step_.clear();
       if (!next_step_.empty() && next_step_.front().time == t) step_.swap(next_step_);
-      for (; !queue_.empty() && queue_.top().time == t; queue_.pop()) step_.push_back(queue_.top());
+      for (; next_launch != launches_.size() && launches_[next_launch].time == t; ++next_launch)
+        step_.push_back(launches_[next_launch]);
       std::sort(step_.begin(), step_.end(), [](const Event& a, const Event& b) {
         return a.vertex != b.vertex ? a.vertex < b.vertex : a.particle < b.particle;
       });
@@ -224,7 +235,8 @@ class Tracing_engine {
   SpeedPolicy speed_;
   SeedOrder prefer_;
   std::vector<Particle> particles_;
-  boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> queue_;
+  boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> queue_;  // without unit_steps
+  std::vector<Event> launches_;  // unit_steps: the arrivals of the launched particles at their first vertex
   std::vector<int> group_, arrivals_;
   std::vector<Event> step_;       // the events of one (time, vertex), or with unit_steps of one time step
   std::vector<Event> next_step_;  // unit_steps: the events of the next time step

@@ -46,6 +46,7 @@ struct Pending_particle {
 class Tracing_state {
  public:
   static constexpr double untraced = std::numeric_limits<double>::infinity();
+  static constexpr std::size_t first_capacity = 8;  // vertices a new path has room for
 
   std::vector<double> vertex_time;  // when a vertex was first traced; +infinity if never
   std::vector<int> edge_path;       // the path an edge belongs to, -1 if none
@@ -79,6 +80,10 @@ class Tracing_state {
 
   int new_path(int seed, Path_kind kind, double time) {
     Path_record p;
+    // room for a few edges from the start: most paths are short, and growing two arrays one vertex
+    // at a time was a good part of a trace's cost on small meshes
+    p.vertices.reserve(first_capacity);
+    p.times.reserve(first_capacity);
     p.vertices.push_back(seed);
     p.times.push_back(time);
     p.kind = kind;
