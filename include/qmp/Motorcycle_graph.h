@@ -158,7 +158,7 @@ class Motorcycle_graph {
   /// valence != 4, border vertex of valence >= 4); extraordinary vertices count as traced from the
   /// start. Returns the number of particles placed.
   std::size_t add_extraordinary_seeds() {
-    labels_valid_ = false;
+    paths_changed();
     seeded_ = true;
     std::size_t placed = 0;
     for (int v = 0; v < topology_.number_of_vertices(); ++v) {
@@ -213,7 +213,7 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
     const internal::Feature_curve_parameters options = internal::Feature_curve_parameters::from(np);
-    labels_valid_ = false;
+    paths_changed();
     const std::vector<internal::Feature_curve_record> curves = internal::extract_feature_curves(
         topology_, feature_edges(options.rho), dihedral_angles(), edge_lengths(), bounding_box_diagonal(), options);
     internal::add_feature_curve_paths(topology_, state_, curves, pending_);
@@ -243,7 +243,7 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   Removal_statistics remove_flat_paths(const NamedParameters& np = parameters::default_values()) {
     const internal::Removal_parameters options = internal::Removal_parameters::from(np);
-    labels_valid_ = false;
+    paths_changed();
     auto kink = [this, &options](int v, int h) {
       return internal::boundary_kink(topology_, vertex_points(), v, h, options.smooth_angle, traits_);
     };
@@ -260,7 +260,7 @@ class Motorcycle_graph {
 
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
-    labels_valid_ = false;
+    paths_changed();
     if (state_.paths.empty() && pending_.empty() && feature_curves_.empty() && !seeded_) return;  // nothing to clear
     state_.reset();  // in place: a new state beside the old one would hold both for a moment
     pending_.clear();
@@ -275,7 +275,7 @@ class Motorcycle_graph {
   /// false, changing nothing, if it is no PF operation (the path ends at an extraordinary vertex) or
   /// its result would not be a structured partition. Path indices are kept.
   bool flip(std::size_t path, std::size_t position) {
-    labels_valid_ = false;
+    paths_changed();
     return with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
           topology_, state_, dihedral_angles(), speed, Seed_order{this}, internal::Path_cost());
@@ -299,13 +299,13 @@ class Motorcycle_graph {
   Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(),
                              const OnFlip& on_flip = OnFlip()) {
     const internal::Flip_parameters options = internal::Flip_parameters::from(np);
-    labels_valid_ = false;
+    paths_changed();
     const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(topology_, state_, dihedral_angles(),
                                                                                 speed, Seed_order{this}, options.cost);
       // each applied operation changes the paths: labels that `on_flip` asks for are of that step
       auto seen = [this, &on_flip](const Flip_step& step) {
-        labels_valid_ = false;
+        paths_changed();
         on_flip(step);
       };
       return flipper.run(options, seen);
@@ -319,7 +319,7 @@ class Motorcycle_graph {
   /// `Path_kind::cut`); see `cut_non_disk_regions.h`. Returns the number of paths added.
   /// \throws Partition_failure if some region cannot be cut (not observed on any test mesh).
   std::size_t cut_non_disk_regions() {
-    labels_valid_ = false;
+    paths_changed();
     const Vertex_points points = vertex_points();
     auto vertex_less = [this, points](int a, int b) {
       const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points[a], points[b]);
@@ -527,7 +527,7 @@ class Motorcycle_graph {
 
   template <typename SpeedPolicy>
   void run_engine(const SpeedPolicy& speed) {
-    labels_valid_ = false;
+    paths_changed();
     const Seed_order seed_order{this};
     internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
     engine.reserve(pending_.size());
@@ -576,19 +576,27 @@ class Motorcycle_graph {
     if (!labels_valid_) {
       patch_count_ = static_cast<std::size_t>(internal::label_regions(
           topology_, [this](int e) { return topology_.is_border_edge(e) || state_.edge_path[e] != -1; }, labels_));
-      labels_valid_ = true;
+      labels_valid_ = patch_count_valid_ = true;
     }
     return labels_;
   }
 
-  // The number of patches: from the labels when they are flooded already, else counted on the
-  // boundary loops of the paths (`internal::count_regions()`), which visits the faces of the regions
-  // that may not be grid disks only; a flood of the whole mesh when the loops cannot tell.
+  // The paths changed: the patches are to be counted, and flooded, again.
+  void paths_changed() { labels_valid_ = patch_count_valid_ = false; }
+
+  // The number of patches, once per change of the paths: from the labels when they are flooded
+  // already, else counted on the boundary loops of the paths (`internal::count_regions()`), which
+  // visits the faces of the regions that may not be grid disks only; a flood of the whole mesh when
+  // the loops cannot tell. (The recorder's snapshot, the stages' result and the tool all ask.)
   std::size_t patch_count() const {
-    if (!labels_valid_) {
+    if (!patch_count_valid_) {
       const int n = internal::count_regions(topology_, state_);
-      if (n >= 0) return static_cast<std::size_t>(n);
-      cached_labels();
+      if (n >= 0) {
+        patch_count_ = static_cast<std::size_t>(n);
+        patch_count_valid_ = true;
+      } else {
+        cached_labels();
+      }
     }
     return patch_count_;
   }
@@ -626,7 +634,7 @@ class Motorcycle_graph {
 
   // Paths that never crossed an edge (their first edge went to another path) carry nothing.
   void drop_empty_paths() {
-    labels_valid_ = false;
+    paths_changed();
     std::vector<int> new_id(state_.paths.size(), -1);
     std::size_t kept = 0;
     for (std::size_t i = 0; i < state_.paths.size(); ++i) {
@@ -659,9 +667,10 @@ class Motorcycle_graph {
   mutable std::vector<char> sharp_;                             // feature edges for sharp_rho_, on first use
   mutable std::vector<typename GeomTraits::Vector_3> normals_;  // face normals, while in use (face_normals())
   mutable double sharp_rho_ = -1;
-  mutable std::vector<int> labels_;  // patch of each face, valid while labels_valid_
-  mutable std::size_t patch_count_ = 0;
+  mutable std::vector<int> labels_;      // patch of each face, valid while labels_valid_
+  mutable std::size_t patch_count_ = 0;  // number of patches, valid while patch_count_valid_
   mutable bool labels_valid_ = false;
+  mutable bool patch_count_valid_ = false;
   mutable std::size_t extraordinary_count_ = std::size_t(-1);  // extraordinary_vertex_count(), on first use
   std::vector<internal::Feature_curve_record> feature_curves_;
   bool seeded_ = false;
