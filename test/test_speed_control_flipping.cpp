@@ -3,7 +3,11 @@
 
 #include <qmp/IO/read_quad_mesh.h>
 #include <qmp/generators.h>
+#include <qmp/internal/Path_flipper.h>
 #include <qmp/partition_quad_mesh.h>
+
+#include <map>
+#include <random>
 
 using namespace qmp_test;
 
@@ -277,5 +281,33 @@ TEST(PathFlipping, GreedyNeverRaisesTheCostAndKeepsEveryStepValid) {
       EXPECT_GE(s.candidates_evaluated, s.iterations);
       EXPECT_TRUE(is_valid(mg, m));
     }
+  }
+}
+
+// The flipper's map from vertex to the first watched evaluation, by open addressing: against
+// std::map over a long random sequence of sets and takes, with keys that collide in the table
+// (multiples of its size) and a table that grows and empties.
+TEST(PathFlipping, VertexHeadsMatchAMap) {
+  qmp::internal::Vertex_heads heads;
+  std::map<int, int> reference;
+  std::mt19937 rng(7);
+  for (int step = 0; step < 200000; ++step) {
+    const int range = step < 100000 ? 5000 : 300;  // many keys, then few: the table empties
+    const int v = (rng() % 2 == 0) ? static_cast<int>(rng() % range) : static_cast<int>(rng() % 64) * 4096;
+    if (rng() % 3 != 0) {
+      const int value = static_cast<int>(rng() % 1000);
+      heads[v] = value;
+      reference[v] = value;
+    } else {
+      auto it = reference.find(v);
+      const int expected = it == reference.end() ? -1 : it->second;
+      if (it != reference.end()) reference.erase(it);
+      ASSERT_EQ(heads.take(v), expected) << "step " << step << ", vertex " << v;
+    }
+  }
+  for (const auto& [v, value] : reference) {
+    EXPECT_EQ(heads[v], value) << "vertex " << v;
+    EXPECT_EQ(heads.take(v), value);
+    EXPECT_EQ(heads.take(v), -1);
   }
 }

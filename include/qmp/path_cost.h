@@ -36,24 +36,49 @@ struct Path_cost {
     return c;
   }
 
+  /// C(W) and D(W) of the edges added so far, in the order of the path. F of a path and F of a
+  /// prefix of it extended edge by edge are then the same sums in the same order: the same values.
+  struct Sums {
+    double angle = 0;
+    int flat = 0;
+  };
+  void add(Sums& s, double theta) const {
+    s.angle += theta;
+    s.flat += theta <= epsilon;
+  }
+  double value(const Sums& s) const { return -s.angle + alpha * s.flat; }
+
   /// F(W) of the path whose edge angles `angle(0)`, ..., `angle(n - 1)` gives.
   template <typename Angle>
   double of_edges(std::size_t n, const Angle& angle) const {
-    double sum = 0;
-    int flat = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double t = angle(k);
-      sum += t;
-      flat += t <= epsilon;
-    }
-    return -sum + alpha * flat;
+    Sums s;
+    for (std::size_t k = 0; k < n; ++k) add(s, angle(k));
+    return value(s);
+  }
+
+  /// Adds to `s` the edges `first` to `last - 1` of path `p` of `m`, with the dihedral angle of
+  /// each edge in `theta` (by edge index).
+  void add_edges(Sums& s, const Quad_topology& m, const Path_record& p, std::size_t first, std::size_t last,
+                 const std::vector<double>& theta) const {
+    for (std::size_t k = first; k < last; ++k)
+      add(s, theta[Quad_topology::edge(m.halfedge(p.vertices[k], p.vertices[k + 1]))]);
+  }
+
+  /// F(W) of path `p` of `m`, and in `prefix` the sums of its first `split` edges (at most all).
+  double with_prefix(const Quad_topology& m, const Path_record& p, std::size_t split, const std::vector<double>& theta,
+                     Sums& prefix) const {
+    Sums s;
+    add_edges(s, m, p, 0, split, theta);
+    prefix = s;
+    add_edges(s, m, p, split, p.number_of_edges(), theta);
+    return value(s);
   }
 
   /// F(W) of path `p` of `m`, with the dihedral angle of each edge in `theta` (by edge index).
   double operator()(const Quad_topology& m, const Path_record& p, const std::vector<double>& theta) const {
-    return of_edges(p.number_of_edges(), [&](std::size_t k) {
-      return theta[Quad_topology::edge(m.halfedge(p.vertices[k], p.vertices[k + 1]))];
-    });
+    Sums s;
+    add_edges(s, m, p, 0, p.number_of_edges(), theta);
+    return value(s);
   }
 
   /// G_W of `paths`.

@@ -382,14 +382,6 @@ class Region_checker {
     return r;
   }
 
-  /// The faces of the region of face `f`.
-  std::vector<int> region_of(int f) {
-    std::vector<int> faces;
-    flood_region(
-        m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), faces, stack_);
-    return faces;
-  }
-
   /// The regions of the faces `seeds`, each once, in the order of their first seed (faces in the
   /// order of `flood_region()`); `in_last_regions(f)` then tells whether face `f` is in one of them.
   std::vector<std::vector<int>> regions_of(const std::vector<int>& seeds) {
@@ -427,9 +419,11 @@ class Region_checker {
     ++round_;
     for (int f : seeds) {
       if (checked_[f] == round_) continue;
-      const std::vector<int> faces = region_of(f);
-      if (shape(faces).defect() != 0) return false;
-      for (int g : faces) checked_[g] = round_;
+      region_faces_.clear();  // kept from call to call: flipping and removal check after every operation
+      flood_region(
+          m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), region_faces_, stack_);
+      if (shape(region_faces_).defect() != 0) return false;
+      for (int g : region_faces_) checked_[g] = round_;
     }
     return true;
   }
@@ -454,7 +448,7 @@ class Region_checker {
   const Tracing_state& state_;
   Analysis_scratch scratch_;
   std::vector<unsigned> face_stamp_, checked_;
-  std::vector<int> stack_;
+  std::vector<int> stack_, region_faces_;
   unsigned stamp_ = 0, round_ = 0;
 };
 

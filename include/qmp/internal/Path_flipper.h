@@ -19,7 +19,6 @@
 #include <random>
 #include <set>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 namespace qmp {
@@ -45,6 +44,68 @@ struct Flip_parameters {
   }
 };
 
+/// A map from vertex to an int (the first entry of a chain, -1 if none), by open addressing with
+/// linear probing. Path flipping watches the vertices near the candidates it evaluated: few next to
+/// the mesh's, and often taken and set again. An array by vertex would cost memory at the peak of a
+/// large run; a node per vertex (`std::unordered_map`) cost more than the evaluations it served.
+class Vertex_heads {
+ public:
+  /// The value of `v`, -1 if it had none (it has one now).
+  int& operator[](int v) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    const std::size_t i = slot_of(v);
+    if (slots_[i].vertex != v) {
+      slots_[i] = Slot{v, -1};
+      ++size_;
+    }
+    return slots_[i].value;
+  }
+
+  /// The value of `v` (-1 if none), which `v` has no more.
+  int take(int v) {
+    if (size_ == 0) return -1;
+    std::size_t i = slot_of(v);
+    if (slots_[i].vertex != v) return -1;
+    const int value = slots_[i].value;
+    // backward-shift deletion: the entries after the hole that may move into it do
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t j = (i + 1) & mask; slots_[j].vertex != -1; j = (j + 1) & mask) {
+      const std::size_t home = hash(slots_[j].vertex) & mask;
+      // j stays if its home lies cyclically in (i, j]
+      if (i <= j ? (i < home && home <= j) : (i < home || home <= j)) continue;
+      slots_[i] = slots_[j];
+      i = j;
+    }
+    slots_[i] = Slot{};
+    --size_;
+    return value;
+  }
+
+ private:
+  struct Slot {
+    int vertex = -1, value = -1;
+  };
+  static std::size_t hash(int v) {
+    return static_cast<std::size_t>(
+        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(v)) * 0x9E3779B97F4A7C15ull) >> 32);
+  }
+  std::size_t slot_of(int v) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = hash(v) & mask;
+    while (slots_[i].vertex != -1 && slots_[i].vertex != v) i = (i + 1) & mask;
+    return i;
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(std::max<std::size_t>(64, 2 * old.size()), Slot{});
+    for (const Slot& s : old)
+      if (s.vertex != -1) slots_[slot_of(s.vertex)] = s;
+  }
+
+  std::vector<Slot> slots_;  // a power of two of them, at most half used
+  std::size_t size_ = 0;
+};
+
 /// A callback that ignores every applied operation.
 struct Ignore_flips {
   void operator()(const Flip_step&) const {}
@@ -66,7 +127,14 @@ class Path_flipper {
 
   Path_flipper(const Quad_topology& mesh, Tracing_state& state, const std::vector<double>& theta,
                const SpeedPolicy& speed, const SeedOrder& prefer, const Path_cost& cost)
-      : m_(mesh), s_(state), theta_(theta), speed_(speed), prefer_(prefer), cost_(cost), checker_(mesh, state) {}
+      : m_(mesh),
+        s_(state),
+        theta_(theta),
+        speed_(speed),
+        prefer_(prefer),
+        cost_(cost),
+        checker_(mesh, state),
+        engine_(mesh, state, speed, prefer) {}
 
   double total_cost() const { return cost_(m_, s_.paths, theta_); }
   double path_cost(const Path_record& p) const { return cost_(m_, p, theta_); }
@@ -180,14 +248,28 @@ class Path_flipper {
     s_.begin_changes();
     touched_edges_.clear();
     Path_record& w = s_.path_to_change(c.path);
-    const std::vector<int> tail(w.vertices.begin() + c.position, w.vertices.end());  // v_k .. v_m
+    // the arrays of an operation are members, kept from one evaluation to the next
+    std::vector<int>& tail = tail_;  // v_k .. v_m
+    tail.assign(w.vertices.begin() + c.position, w.vertices.end());
     footprint_ = tail;
-    std::vector<int> freed;
+    std::vector<int>& freed = freed_;
+    freed.clear();
     for (int v : tail)
       for (int q = ending_head_[v]; q != -1; q = ending_next_[q])
         if (q != c.path && std::find(freed.begin(), freed.end(), q) == freed.end()) freed.push_back(q);
-    double before = path_cost(w);
-    for (int q : freed) before += path_cost(s_.paths[q]);
+    // G_W changes on W and the freed paths only. Each is unchanged up to a vertex (W's v_k, a freed
+    // path's second to last vertex): the sums of that prefix are kept for the cost after.
+    std::vector<std::size_t>& resumed_from = resumed_from_;
+    resumed_from.clear();
+    freed_prefix_.clear();
+    Path_cost::Sums kept;
+    double before = cost_.with_prefix(m_, w, static_cast<std::size_t>(c.position), theta_, kept);
+    for (int q : freed) {
+      const Path_record& r = s_.paths[q];
+      resumed_from.push_back(r.vertices.size() >= 2 ? r.vertices.size() - 2 : 0);
+      freed_prefix_.emplace_back();
+      before += cost_.with_prefix(m_, r, resumed_from.back(), theta_, freed_prefix_.back());
+    }
 
     // truncate W
     for (std::size_t j = tail.size() - 1; j >= 1; --j) {
@@ -200,15 +282,10 @@ class Path_flipper {
     w.end = Path_end::t_junction;
     w.lost_halfedge = -1;
     // take back the last step of each freed particle
-    struct Launch {
-      int path, halfedge;
-      double departure;
-    };
-    std::vector<Launch> launches;
-    std::vector<std::size_t> resumed_from;
+    std::vector<Launch>& launches = launches_;
+    launches.clear();
     for (int q : freed) {
       Path_record& r = s_.path_to_change(q);
-      resumed_from.push_back(r.vertices.size() >= 2 ? r.vertices.size() - 2 : 0);
       if (r.lost_halfedge != -1) {
         // stopped inside an edge: re-enter it, unless a path that stays holds it
         const int e = r.lost_halfedge >> 1;
@@ -246,16 +323,15 @@ class Path_flipper {
       const double time = held ? s_.vertex_time[v] : Tracing_state::untraced;
       if (time != s_.vertex_time[v]) s_.set_vertex_time(v, time);
     }
-    {
-      Tracing_engine<SpeedPolicy, SeedOrder> engine(m_, s_, speed_, prefer_);
-      engine.reserve(launches.size());
-      for (const Launch& l : launches) engine.launch(l.path, l.halfedge, static_cast<Time>(l.departure));
-      engine.run();
-    }
-    double after = path_cost(w);
+    engine_.clear();
+    for (const Launch& l : launches) engine_.launch(l.path, l.halfedge, static_cast<Time>(l.departure));
+    engine_.run();
+    double after = cost_.value(kept);  // W is its first k edges now
     for (std::size_t i = 0; i < freed.size(); ++i) {
       const Path_record& r = s_.paths[freed[i]];
-      after += path_cost(r);
+      Path_cost::Sums sums = freed_prefix_[i];
+      cost_.add_edges(sums, m_, r, resumed_from[i], r.number_of_edges(), theta_);
+      after += cost_.value(sums);
       // what the freed particle went through, and where it stopped
       footprint_.insert(footprint_.end(), r.vertices.begin() + static_cast<std::ptrdiff_t>(resumed_from[i]),
                         r.vertices.end());
@@ -268,7 +344,8 @@ class Path_flipper {
 
   // The regions next to the edges the operation changed are m x n grid disks.
   bool touched_regions_are_grids() {
-    std::vector<int> seeds;
+    std::vector<int>& seeds = seeds_;
+    seeds.clear();
     auto add = [&](int e) {
       for (int h : {2 * e, 2 * e + 1})
         if (m_.face[h] != Quad_topology::null) seeds.push_back(m_.face[h]);
@@ -283,7 +360,7 @@ class Path_flipper {
     double delta = 0;
     int vertex = -1;               // v_k when evaluated
     bool rejected = false;         // applying it broke a region
-    std::uint64_t generation = 0;  // tells this evaluation's entries in `watchers_` from older ones
+    std::uint64_t generation = 0;  // tells this evaluation's entries in `watches_` from older ones
   };
   static std::uint64_t key(const Candidate& c) {
     return (static_cast<std::uint64_t>(c.path) << 32) | static_cast<std::uint32_t>(c.position);
@@ -300,6 +377,7 @@ class Path_flipper {
   void greedy_search(const Flip_parameters& options, const OnFlip& on_flip, Flip_statistics& stats, double& g) {
     index_path_ends();
     const std::size_t number_of_paths = s_.paths.size();
+    if (cache_.size() < number_of_paths) cache_.resize(number_of_paths);
     listed_.assign(number_of_paths, {});
     improving_.clear();
     relist_mark_.assign(number_of_paths, 0);
@@ -309,7 +387,7 @@ class Path_flipper {
       bool applied = false;
       for (auto it = improving_.begin(); it != improving_.end();) {
         const Candidate c{std::get<1>(*it), std::get<2>(*it)};
-        if (!(cache_.find(key(c))->second.delta < -improvement)) break;  // nothing after it improves
+        if (!(cached(c)->delta < -improvement)) break;  // nothing after it improves
         const double delta = apply(c);
         if (touched_regions_are_grids()) {
           // what must be listed again, read from the log before keep() closes it
@@ -328,7 +406,7 @@ class Path_flipper {
           break;
         }
         undo();
-        cache_[key(c)].rejected = true;  // until something near it changes
+        slot(c).rejected = true;  // until something near it changes
         set_rank(c, 0);
         it = improving_.erase(it);
       }
@@ -346,9 +424,9 @@ class Path_flipper {
     for (std::size_t p = 0; p < listed_.size(); ++p)
       for (const Listed& l : listed_[p]) {
         if (i >= all.size() || all[i].path != static_cast<int>(p) || all[i].position != l.position) return false;
-        auto it = cache_.find(key(all[i++]));
-        if (it == cache_.end() || it->second.vertex != s_.paths[p].vertices[l.position]) return false;
-        if (std::llround((it->second.rejected ? 0. : it->second.delta) / improvement) != l.rank) return false;
+        const Cached* e = cached(all[i++]);
+        if (e == nullptr || e->vertex != s_.paths[p].vertices[l.position]) return false;
+        if (std::llround((e->rejected ? 0. : e->delta) / improvement) != l.rank) return false;
         if ((l.rank < 0) != (improving_.count(Ranked{l.rank, static_cast<int>(p), l.position}) == 1)) return false;
         below_zero += l.rank < 0;
       }
@@ -365,19 +443,19 @@ class Path_flipper {
   // The delta of candidate `c` for ranking (0 for one that broke a region), from the cache when the
   // cached evaluation is of the same operation, otherwise evaluated (applied and undone) and cached.
   double ranked_delta(const Candidate& c, Flip_statistics& stats) {
-    auto it = cache_.find(key(c));
     const int v = s_.paths[c.path].vertices[c.position];
-    if (it == cache_.end() || it->second.vertex != v) {
+    const Cached* e = cached(c);
+    if (e == nullptr || e->vertex != v) {
       Cached entry;
       entry.delta = apply(c);
       entry.vertex = v;
       entry.generation = ++generation_;
-      for (int u : footprint_) watchers_[u].emplace_back(key(c), entry.generation);
+      for (int u : footprint_) watch(u, key(c), entry.generation);
       undo();
       ++stats.candidates_evaluated;
-      it = cache_.insert_or_assign(key(c), entry).first;
+      e = &(slot(c) = entry);
     }
-    return it->second.rejected ? 0. : it->second.delta;
+    return e->rejected ? 0. : e->delta;
   }
 
   // Lists the candidates of path `p` again (as `enumerate()` does for it), each with its rank.
@@ -457,20 +535,25 @@ class Path_flipper {
 
   // After an operation is applied, before its log is closed: drop the cached candidates whose
   // footprint contains a vertex whose status, or an incident edge's owner, the operation changed.
-  // Each evaluation registered itself with the vertices of its footprint (`watchers_`), so this
+  // Each evaluation registered itself with the vertices of its footprint (`watch()`), so this
   // costs what the operation changed, not the cache.
   void forget_touched_candidates() {
     auto forget = [&](int v) {
-      auto w = watchers_.find(v);
-      if (w == watchers_.end()) return;
-      for (const std::pair<std::uint64_t, std::uint64_t>& k : w->second) {
-        auto it = cache_.find(k.first);
-        if (it != cache_.end() && it->second.generation == k.second) {
-          cache_.erase(it);
-          mark_for_listing(static_cast<int>(k.first >> 32));  // its candidate, if listed, is evaluated again
+      const int first = watch_head_.take(v);
+      int last = -1;
+      for (int i = first; i != -1; last = i, i = watches_[i].next) {
+        const Watch& w = watches_[i];
+        Cached* e = cached(Candidate{static_cast<int>(w.key >> 32), static_cast<int>(w.key & 0xffffffffu)});
+        if (e != nullptr && e->generation == w.generation) {
+          *e = Cached();
+          mark_for_listing(static_cast<int>(w.key >> 32));  // its candidate, if listed, is evaluated again
         }
       }
-      watchers_.erase(w);  // its entries are all gone: erased now, or replaced before
+      // its entries are all gone (erased now, or replaced before): the chain goes to the free ones
+      if (last != -1) {
+        watches_[last].next = free_watch_;
+        free_watch_ = first;
+      }
     };
     s_.for_each_changed_edge([&](int e) {
       forget(m_.target[2 * e]);
@@ -478,6 +561,35 @@ class Path_flipper {
     });
     s_.for_each_changed_vertex(forget);
   }
+  // The cached evaluation of `c`, or null if there is none.
+  Cached* cached(const Candidate& c) {
+    std::vector<Cached>& of_path = cache_[c.path];
+    const auto k = static_cast<std::size_t>(c.position);
+    return k < of_path.size() && of_path[k].vertex != -1 ? &of_path[k] : nullptr;
+  }
+  // The entry of `c`, made if there is none.
+  Cached& slot(const Candidate& c) {
+    std::vector<Cached>& of_path = cache_[c.path];
+    const auto k = static_cast<std::size_t>(c.position);
+    if (k >= of_path.size()) of_path.resize(std::max(k + 1, s_.paths[c.path].vertices.size()));
+    return of_path[k];
+  }
+
+  // Registers the cached evaluation `k` of generation `generation` with vertex `u` of its footprint.
+  void watch(int u, std::uint64_t k, std::uint64_t generation) {
+    int& head = watch_head_[u];
+    const Watch w{k, generation, head};
+    if (free_watch_ == -1) {
+      head = static_cast<int>(watches_.size());
+      watches_.push_back(w);
+    } else {
+      const int i = free_watch_;
+      free_watch_ = watches_[i].next;
+      watches_[i] = w;
+      head = i;
+    }
+  }
+
   // A change is: G_W must drop by more than rounding noise.
   static constexpr double improvement = 1e-9;
 
@@ -497,12 +609,24 @@ class Path_flipper {
   SeedOrder prefer_;
   Path_cost cost_;
   Region_checker checker_;
+  Tracing_engine<SpeedPolicy, SeedOrder> engine_;  // re-traces the freed particles of each operation
   // set by index_path_ends(): the first path ending at each vertex (-1 if none), the next path ending at
   // the same vertex as each path, the vertices with a first path
   std::vector<int> ending_head_, ending_next_, ending_vertices_;
   std::vector<int> touched_edges_;  // edges the operation released (truncated, or taken back)
   std::vector<int> footprint_;      // vertices the last apply() read or changed
-  std::unordered_map<std::uint64_t, Cached> cache_;
+  // apply(): W's truncated tail, the paths it freed, their launches and where each resumed
+  struct Launch {
+    int path, halfedge;
+    double departure;
+  };
+  std::vector<int> tail_, freed_;
+  std::vector<int> seeds_;  // touched_regions_are_grids(): faces beside the changed edges
+  std::vector<Launch> launches_;
+  std::vector<std::size_t> resumed_from_;
+  std::vector<Path_cost::Sums> freed_prefix_;  // per freed path: the sums of its edges before resumed_from_
+  // the cached evaluations, by path and position (an entry of vertex -1 is none)
+  std::vector<std::vector<Cached>> cache_;
   // greedy search: per path its candidates by position, with their rank (`llround(delta /
   // improvement)`, 0 for a rejected one); the (rank, path, position) of those ranked below 0, in the
   // order they are tried; the end vertex each path is listed under in `ending_head_`; the paths to
@@ -517,8 +641,16 @@ class Path_flipper {
   std::vector<int> indexed_end_;
   std::vector<int> relist_, moved_ends_;
   std::vector<char> relist_mark_;
-  // per vertex: the cached evaluations (key, generation) whose footprint holds it
-  std::unordered_map<int, std::vector<std::pair<std::uint64_t, std::uint64_t>>> watchers_;
+  // per vertex, a chain of the cached evaluations (key, generation) whose footprint holds it: its
+  // first entry in `watches_` (-1 if none), each entry linking to the next; the entries of forgotten
+  // chains are linked from `free_watch_` and reused (one array, not a container per vertex)
+  struct Watch {
+    std::uint64_t key, generation;
+    int next;
+  };
+  Vertex_heads watch_head_;
+  std::vector<Watch> watches_;
+  int free_watch_ = -1;
   std::uint64_t generation_ = 0;
 };
 

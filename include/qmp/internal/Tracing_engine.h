@@ -53,6 +53,15 @@ class Tracing_engine {
   /// Room for `n` particles: the number of launches to come, when the caller knows it.
   void reserve(std::size_t n) { particles_.reserve(n); }
 
+  /// Forgets the particles of the last run, keeping the arrays, so that an engine that runs many
+  /// small traces (path flipping runs one per candidate) allocates nothing once warm.
+  void clear() {
+    particles_.clear();
+    queue_.clear();
+    launches_.clear();
+    next_step_.clear();
+  }
+
   /// Moves every launched particle until all have stopped. Every launch comes before.
   void run() {
     if constexpr (unit_steps) {

@@ -74,6 +74,7 @@ class Tracing_state {
     edge_log_ = std::vector<std::pair<int, int>>();
     vertex_log_ = std::vector<std::pair<int, double>>();
     path_log_ = std::vector<std::pair<int, Path_record>>();
+    paths_saved_ = 0;
   }
 
   bool is_traced(int v) const { return vertex_time[v] != untraced; }
@@ -107,7 +108,11 @@ class Tracing_state {
       if (path_logged_.size() < paths_before_) path_logged_.resize(paths_before_, 0);
       if (path_logged_[p] != transaction_) {
         path_logged_[p] = transaction_;
-        path_log_.emplace_back(p, paths[p]);
+        // the log's records are kept from edit to edit, so that saving a path reuses their arrays
+        if (paths_saved_ == path_log_.size()) path_log_.emplace_back();
+        path_log_[paths_saved_].first = p;
+        path_log_[paths_saved_].second = paths[p];
+        ++paths_saved_;
       }
     }
     return paths[p];
@@ -127,7 +132,8 @@ class Tracing_state {
   void undo_changes() {
     for (auto it = vertex_log_.rbegin(); it != vertex_log_.rend(); ++it) vertex_time[it->first] = it->second;
     for (auto it = edge_log_.rbegin(); it != edge_log_.rend(); ++it) edge_path[it->first] = it->second;
-    for (auto it = path_log_.rbegin(); it != path_log_.rend(); ++it) paths[it->first] = std::move(it->second);
+    // swapped back, so that the record saved keeps the changed path's arrays for the next edit
+    for (std::size_t i = paths_saved_; i-- > 0;) std::swap(paths[path_log_[i].first], path_log_[i].second);
     paths.resize(paths_before_);
     clear_log();
   }
@@ -148,7 +154,7 @@ class Tracing_state {
   /// (each once), then the paths added since; every path an edit may have changed.
   template <typename F>
   void for_each_changed_path(const F& f) const {
-    for (const auto& c : path_log_) f(c.first);
+    for (std::size_t i = 0; i < paths_saved_; ++i) f(path_log_[i].first);
     for (std::size_t p = paths_before_; p < paths.size(); ++p) f(static_cast<int>(p));
   }
 
@@ -156,7 +162,7 @@ class Tracing_state {
   void clear_log() {
     edge_log_.clear();
     vertex_log_.clear();
-    path_log_.clear();
+    paths_saved_ = 0;
     logging_ = false;
   }
 
@@ -166,7 +172,8 @@ class Tracing_state {
   std::vector<unsigned> path_logged_;  // per path: the transaction that saved it
   std::vector<std::pair<int, int>> edge_log_;
   std::vector<std::pair<int, double>> vertex_log_;
-  std::vector<std::pair<int, Path_record>> path_log_;
+  std::vector<std::pair<int, Path_record>> path_log_;  // the first `paths_saved_` are this edit's
+  std::size_t paths_saved_ = 0;
 };
 
 }  // namespace internal
