@@ -137,7 +137,6 @@ class Path_flipper {
         engine_(mesh, state, speed, prefer) {}
 
   double total_cost() const { return cost_(m_, s_.paths, theta_); }
-  double path_cost(const Path_record& p) const { return cost_(m_, p, theta_); }
   const std::vector<double>& theta() const { return theta_; }
 
   /// Greedy or random search; `on_flip(const Flip_step&)` is called after each applied operation.
