@@ -172,6 +172,56 @@ TEST(FeatureCurves, FadingCreaseIsTypeThreeAndContinuesBothWays) {
   EXPECT_EQ(mg.statistics().patches, 2u);
 }
 
+TEST(FeatureCurves, TaggingJudgesAParallelLineAsAWhole) {
+  // A 40 x 12 plate folded across its width: a crease of 1 radian at row 6, and beside it, one quad
+  // away on either side, two parallel sharp lines whose sharpness wavers along x. The line at row 7
+  // is 0.68 to 0.92 times as sharp as the crease (0.8 on average): a character line of its own,
+  // which tagging edge by edge would break into pieces of about five edges, each too short to be
+  // kept. The line at row 5 is 0.43 to 0.83 times as sharp (0.63 on average): a shoulder of the crease
+  // in spite of its sharper stretches.
+  const int width = 40, rows = 12;
+  std::vector<std::array<int, 2>> cells;
+  for (int x = 0; x < width; ++x)
+    for (int y = 0; y < rows; ++y) cells.push_back({x, y});
+  Mesh m;
+  make_planar_cells(m, cells, 1);
+  const double pi = 3.141592653589793;
+  for (Mesh::Vertex_index v : m.vertices()) {
+    const Point p = m.point(v);
+    const int row = static_cast<int>(std::lround(p.y()));
+    const double wave = std::sin(2 * pi * p.x() / 8);
+    const double shoulder = 0.63 + 0.2 * wave, crease = 1.0, beside = 0.8 + 0.12 * wave;
+    // the direction of the profile's segment from row k to row k + 1
+    auto direction = [&](int k) { return k <= 4 ? -shoulder : k == 5 ? 0.0 : k == 6 ? crease : crease + beside; };
+    double y = 0, z = 0;  // the profile, from row 6
+    for (int k = 6; k < row; ++k) y += std::cos(direction(k)), z += std::sin(direction(k));
+    for (int k = 5; k >= row; --k) y -= std::cos(direction(k)), z -= std::sin(direction(k));
+    m.point(v) = Point(p.x(), y, z);
+  }
+  auto row_of = [](const Mesh& mesh, Mesh::Vertex_index v) {
+    // rows 5, 6 and 7 are where the profile bends; z tells them apart
+    const double z = mesh.point(v).z(), y = mesh.point(v).y();
+    if (std::abs(y) < 1e-9 && std::abs(z) < 1e-9) return 6;
+    if (std::abs(y + 1) < 1e-9 && std::abs(z) < 1e-9) return 5;
+    if (std::abs(y - std::cos(1.0)) < 1e-9 && std::abs(z - std::sin(1.0)) < 1e-9) return 7;
+    return -1;
+  };
+  qmp::Motorcycle_graph<Mesh> mg(m);
+  const auto curves =
+      run_fc(mg, qmp::parameters::feature_length(0.2).tagging_distance(0.05));  // 0.2 of the diagonal: 9 edges
+  ASSERT_EQ(curves.size(), 2u);
+  std::vector<int> rows_of_curves;
+  for (const auto& c : curves) {
+    EXPECT_EQ(c.vertices.size(), static_cast<std::size_t>(width + 1));
+    const int r = row_of(m, c.vertices.front());
+    for (auto v : c.vertices) EXPECT_EQ(row_of(m, v), r);
+    rows_of_curves.push_back(r);
+  }
+  EXPECT_EQ(rows_of_curves, (std::vector<int>{6, 7}));
+  EXPECT_TRUE(is_valid(mg, m));
+  EXPECT_TRUE(curves_on_boundaries(mg));
+}
+
 TEST(FlatPathRemoval, SmoothnessCriterionKeepsBoundariesWhereAKinkWouldAppear) {
   // The flat staircase, sheared into a chevron: every line across x = 1 bends by 62 degrees there,
   // the border y = 0 and the line y = 2 included. The path down x = 1 from the reentrant corner

@@ -16,9 +16,11 @@
 /// a mesh and its refinements give the same curves: a curve is kept if it is at least
 /// `feature_length` long (default 0.1), and tagging looks across the quads beside a curve up to
 /// `tagging_distance` (default 0.02) away. There tagging drops only the *shoulders* of the curve:
-/// parallel sharp edges less than 3/4 as sharp as the curve edge they face, which a remesher leaves
+/// parallel sharp edges less than 3/4 as sharp as the curve edges they face, which a remesher leaves
 /// beside one crease. A parallel line about as sharp as the curve is a character line of its own
-/// (the other border of a fillet one quad wide, say) and is kept. The paper counts edges instead:
+/// (the other border of a fillet one quad wide, say) and is kept. The share is judged per run of
+/// parallel sharp edges, on the run's total sharpness (`tag_shoulders()`), so that a line whose
+/// sharpness wavers around 3/4 of the curve's is kept or dropped whole. The paper counts edges instead:
 /// with `tau(n)` a curve is kept if it has at least n edges (the paper uses 8 to 15 by resolution),
 /// and tagging drops every sharp edge opposite a curve edge in a quad next to it, as there. Counting
 /// edges makes the layout depend on the resolution: a mesh split into four quads per quad keeps the
@@ -78,8 +80,8 @@ struct Feature_curve_parameters {
   bool count_edges = false;
   std::size_t tau = 15;
   bool tagging = true;  // drop the sharp edges running alongside a kept curve
-  // Tagging by length drops a parallel sharp edge only if it is less sharp than this share of the
-  // curve edge it faces: a shoulder of the same crease, not a character line of its own.
+  // Tagging by length drops a run of parallel sharp edges only if it is less sharp than this share
+  // of the curve edges it faces: a shoulder of the same crease, not a character line of its own.
   static constexpr double shoulder_ratio = 0.75;
 
   template <typename NamedParameters>
@@ -120,6 +122,64 @@ struct Feature_curve_record {
   Feature_curve_type type = Feature_curve_type::type3;
   bool free_first = false, free_last = false;  // the end stopped only because H ended there
 };
+
+/// Tagging by length, after the curve made of the halfedges `curve` (in order) is kept: drops from H
+/// the shoulders of the curve among the sharp edges that run parallel to it within `reach`. Across
+/// the strip of quads on each side of every curve edge, the edge opposite in each quad is parallel
+/// to the curve and the rungs between them measure the distance. The decision is taken per run of
+/// parallel sharp edges (beside consecutive curve edges, as many quads away, each touching the
+/// next): a run is a shoulder if it is less sharp, in sum, than `shoulder_ratio` of the curve edges
+/// it faces. Deciding edge by edge would break a parallel character line whose sharpness wavers
+/// around that share into pieces, each then too short to be kept.
+inline void tag_shoulders(const Quad_topology& m, const std::vector<int>& curve, const std::vector<double>& theta,
+                          const std::vector<double>& length, double reach, std::vector<char>& in_h) {
+  struct Parallel {
+    int position;  // of the curve edge faced
+    int edge;
+  };
+  std::vector<std::vector<Parallel>> rows;  // by the number of quads from the curve
+  auto touch = [&m](int e, int f) {
+    const int a = m.target[2 * e], b = m.target[2 * e + 1], c = m.target[2 * f], d = m.target[2 * f + 1];
+    return a == c || a == d || b == c || b == d;
+  };
+  std::vector<int> tagged;
+  for (const bool left : {true, false}) {
+    for (std::vector<Parallel>& row : rows) row.clear();
+    for (int i = 0; i < static_cast<int>(curve.size()); ++i) {
+      const int g = curve[i], side = left ? g : g ^ 1;
+      double distance = 0;
+      std::size_t step = 0;
+      for (int s = side; m.face[s] != Quad_topology::null; ++step) {
+        distance += length[m.next[s] >> 1];
+        if (distance > reach) break;
+        const int parallel = m.next[m.next[s]];
+        if (in_h[parallel >> 1]) {
+          if (rows.size() <= step) rows.resize(step + 1);
+          rows[step].push_back({i, parallel >> 1});
+        }
+        s = parallel ^ 1;
+        if (s == side || s == g || s == (g ^ 1)) break;  // a strip closed on itself
+      }
+    }
+    for (const std::vector<Parallel>& row : rows)
+      for (std::size_t first = 0; first < row.size();) {
+        std::size_t last = first + 1;
+        while (last < row.size() && row[last].position == row[last - 1].position + 1 &&
+               touch(row[last].edge, row[last - 1].edge))
+          ++last;
+        double run_sharpness = 0, faced_sharpness = 0;
+        for (std::size_t k = first; k < last; ++k) {
+          run_sharpness += theta[row[k].edge];
+          faced_sharpness += theta[curve[row[k].position] >> 1];
+        }
+        if (run_sharpness < Feature_curve_parameters::shoulder_ratio * faced_sharpness)
+          for (std::size_t k = first; k < last; ++k) tagged.push_back(row[k].edge);
+        first = last;
+      }
+  }
+  // after both sides: a run is judged on the edges of H before this curve's tagging
+  for (int e : tagged) in_h[e] = 0;
+}
 
 /// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it;
 /// `length[e]` is its length and `diagonal` the model's bounding-box diagonal (unused when counting
@@ -202,21 +262,7 @@ inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topol
         for (int side : {g, g ^ 1})
           if (m.face[side] != Quad_topology::null) in_h[m.next[m.next[side]] >> 1] = 0;
     } else if (options.tagging) {
-      // Across the strip of quads on each side of every curve edge, up to the reach: the edge
-      // opposite in each quad is parallel to the curve, the rungs between them measure the distance.
-      for (int g : curve_halfedges)
-        for (int side : {g, g ^ 1}) {
-          double distance = 0;
-          for (int s = side; m.face[s] != Quad_topology::null;) {
-            distance += length[m.next[s] >> 1];
-            if (distance > tagging_reach) break;
-            const int parallel = m.next[m.next[s]];
-            if (theta[parallel >> 1] < Feature_curve_parameters::shoulder_ratio * theta[g >> 1])
-              in_h[parallel >> 1] = 0;
-            s = parallel ^ 1;
-            if (s == side || s == g || s == (g ^ 1)) break;  // a strip closed on itself
-          }
-        }
+      tag_shoulders(m, curve_halfedges, theta, length, tagging_reach, in_h);
     }
     c.free_first = free_first;
     c.free_last = free_last;
