@@ -36,7 +36,7 @@ stages() {
   for m in mcg sc pf fc; do
     "$qmp" partition "$mesh" --method $m "$@" --report "$tmp/$name-$m.json" --quiet
   done
-  "$qmp" partition "$mesh" --method fc --remove-flat "$@" --report "$tmp/$name-removal.json" --quiet
+  "$qmp" partition "$mesh" --method fc --stages "$@" --report "$tmp/$name-removal.json" --quiet
   jq --slurpfile mcg "$tmp/$name-mcg.json" --slurpfile sc "$tmp/$name-sc.json" \
      --slurpfile pf "$tmp/$name-pf.json" --slurpfile fc "$tmp/$name-fc.json" '
     def geometry($r): . + {paths: $r[0].paths, face_patch: $r[0].face_patch};
