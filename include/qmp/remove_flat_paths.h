@@ -6,11 +6,11 @@
 /// costliest first. A removal is the PF operation at the first vertex after the path's feature-curve
 /// part (the whole path for an ordinary one): the path loses its edges, and the paths that had
 /// stopped on it are resumed by motorcycle tracing, so that none is left dangling. The removal is
-/// undone if
+/// refused, before it is applied, by the boundary smoothness criterion (default on, P = 25 degrees)
+/// if at the first or at the last edge of the removed part the two boundary edges beside it, which
+/// become one side of the merged patch, meet at an angle above P (a kink: geometry of the mesh
+/// alone, so it is tested first). Applied, it is undone if
 ///  - G_W is then higher than before;
-///  - with the boundary smoothness criterion (default on, P = 25 degrees): at the first and at the
-///    last edge of the removed part, the two boundary edges beside it, which become one side of the
-///    merged patch, meet at an angle above P (a kink);
 ///  - a region next to the change is no longer an m x n grid disk. This covers the paper's rule
 ///    that no two consecutive edges at an extraordinary vertex be removed: that would leave three
 ///    faces of one patch around it, a concave corner.

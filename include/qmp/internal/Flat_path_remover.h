@@ -59,14 +59,16 @@ class Flat_path_remover {
       // the edges at both ends of the removed part, as halfedges leaving the end vertices
       const int first = m_.halfedge(w.vertices[k0], w.vertices[k0 + 1]);
       const int last = m_.halfedge(w.last(), w.vertices[w.vertices.size() - 2]);
-      const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
       ++stats.tried;
+      // The kink is the mesh's geometry at the ends of the removed part, whatever the paths: tested
+      // first, it spares applying and undoing the removals it refuses (most of them on CAD parts).
+      if (options.smoothness && (kink(m_.source(first), first) || kink(m_.source(last), last))) {
+        ++stats.rejected_kink;
+        continue;
+      }
+      const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
       bool keep = delta <= 1e-9;
       if (!keep) ++stats.rejected_cost;
-      if (keep && options.smoothness && (kink(m_.source(first), first) || kink(m_.source(last), last))) {
-        keep = false;
-        ++stats.rejected_kink;
-      }
       if (keep && !flipper_.touched_regions_are_grids()) {
         keep = false;
         ++stats.rejected_structure;

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -415,15 +416,17 @@ class Region_checker {
 
   /// Whether the regions containing the faces `seeds` are all m x n grid disks.
   bool regions_are_grids(const std::vector<int>& seeds) {
-    if (checked_.size() != static_cast<std::size_t>(m_.number_of_faces())) checked_.assign(m_.number_of_faces(), 0);
-    ++round_;
+    // The regions this call floods get the stamps from `first` on, and each is a grid (the call
+    // returns at the first that is not): a seed stamped so lies in one already checked. The stamps
+    // must not wrap around within the call, or they would lose their order.
+    if (stamp_ > std::numeric_limits<unsigned>::max() - seeds.size() - 1) restart_stamps();
+    const unsigned first = stamp_ + 1;
     for (int f : seeds) {
-      if (checked_[f] == round_) continue;
+      if (!face_stamp_.empty() && face_stamp_[f] >= first) continue;
       region_faces_.clear();  // kept from call to call: flipping and removal check after every operation
       flood_region(
           m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), region_faces_, stack_);
       if (shape(region_faces_).defect() != 0) return false;
-      for (int g : region_faces_) checked_[g] = round_;
     }
     return true;
   }
@@ -437,19 +440,20 @@ class Region_checker {
       face_stamp_.assign(m_.number_of_faces(), 0u);
       stamp_ = 0;
     }
-    if (++stamp_ == 0) {  // wrapped around: clear once every 2^32 floods
-      std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
-      stamp_ = 1;
-    }
-    return stamp_;
+    if (stamp_ == std::numeric_limits<unsigned>::max()) restart_stamps();  // once every 2^32 floods
+    return ++stamp_;
+  }
+  void restart_stamps() {
+    std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
+    stamp_ = 0;
   }
 
   const Quad_topology& m_;
   const Tracing_state& state_;
   Analysis_scratch scratch_;
-  std::vector<unsigned> face_stamp_, checked_;
+  std::vector<unsigned> face_stamp_;
   std::vector<int> stack_, region_faces_;
-  unsigned stamp_ = 0, round_ = 0;
+  unsigned stamp_ = 0;
 };
 
 }  // namespace internal
