@@ -71,17 +71,20 @@ Partition_check check_partition(const Quad_topology& m, const std::vector<Label>
         if (h != Quad_topology::null)
           for (int i = 0; i < m.valence[vs[k - 1]]; ++i, h = m.next_around_source(h))
             if (m.target[h] == vs[k]) found = h;
-        std::ostringstream out;
+        // the message is made only for a failure: a stream per edge was a good part of the check
         if (found == -1) {
+          std::ostringstream out;
           out << "path " << p << ": vertices " << vs[k - 1] << " and " << vs[k] << " are not joined by an edge";
           return fail(out.str());
         }
         if (previous != -1 && (!m.is_regular_interior(vs[k - 1]) || m.straight(previous) != found)) {
+          std::ostringstream out;
           out << "path " << p << " is not straight at vertex " << vs[k - 1];
           return fail(out.str());
         }
         const int e = found >> 1;
         if (edge_path[e] != -1) {
+          std::ostringstream out;
           out << "edge (" << vs[k - 1] << ", " << vs[k] << ") is on paths " << edge_path[e] << " and " << p;
           return fail(out.str());
         }
@@ -131,15 +134,19 @@ Partition_check check_partition(const Quad_topology& m, const std::vector<Label>
   Analysis_scratch scratch;
   auto separates = [&](int h) { return differs(h >> 1); };
   std::vector<int> faces;
-  for (int r = 0; r < n; ++r) {
-    faces.assign(faces_by_region.begin() + start[r], faces_by_region.begin() + start[r + 1]);
-    const Region_shape shape = analyse_region(m, faces, separates, scratch);
+  Grid grid;
+  std::string why;
+  auto patch_named = [&] {
     std::ostringstream out;
     out << "patch " << face_patch[faces.front()] << " (face " << faces.front() << ", " << faces.size() << " faces) ";
-    if (!shape.is_grid_disk()) return fail(out.str() + shape.describe());
-    Grid grid;
-    std::string why;
-    if (!extract_grid(m, faces, separates, scratch, grid, why)) return fail(out.str() + why);
+    return out.str();
+  };
+  for (int r = 0; r < n; ++r) {
+    faces.assign(faces_by_region.begin() + start[r], faces_by_region.begin() + start[r + 1]);
+    // both tests, each on its own: the checker does not lean on what `build_grid()` says of them
+    const Region_shape shape = analyse_region(m, faces, separates, scratch);
+    if (!shape.is_grid_disk()) return fail(patch_named() + shape.describe());
+    if (!extract_grid(m, faces, separates, scratch, grid, why)) return fail(patch_named() + why);
   }
   Partition_check ok;
   ok.patches = static_cast<std::size_t>(n);

@@ -19,6 +19,8 @@
 #include <qmp/internal/Quad_topology.h>
 #include <qmp/internal/Tracing_state.h>
 
+#include <CGAL/assertions.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -36,7 +38,9 @@ namespace internal {
 struct Analysis_scratch {
   std::vector<unsigned> vertex_stamp, face_stamp;
   std::vector<int> vertex_count;
-  std::vector<int> sorted_boundary;  // the boundary halfedges of the region analysed, sorted
+  std::vector<int> boundary;         // the boundary halfedges of the region analysed
+  std::vector<int> region_vertices;  // its vertices, in the order the faces meet them
+  std::vector<int> sorted_boundary;  // its boundary halfedges, sorted
   std::vector<char> walked;          // by position in sorted_boundary: met by the boundary walk
   unsigned stamp = 0;
 
@@ -106,8 +110,11 @@ Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& face
   s.reset(m);
   Region_shape r;
   r.faces = static_cast<int>(faces.size());
-  int interior_halfedges = 0, vertices = 0;
-  std::vector<int> boundary;  // boundary halfedges
+  int interior_halfedges = 0;
+  // the arrays are the scratch's, kept from region to region
+  std::vector<int>& boundary = s.boundary;
+  boundary.clear();
+  s.region_vertices.clear();
   for (int f : faces) {
     const int h0 = m.face_halfedge[f];
     int h = h0;
@@ -116,7 +123,7 @@ Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& face
       if (s.vertex_stamp[v] != s.stamp) {
         s.vertex_stamp[v] = s.stamp;
         s.vertex_count[v] = 0;
-        ++vertices;
+        s.region_vertices.push_back(v);
       }
       if (separates(h)) {
         boundary.push_back(h);
@@ -128,38 +135,27 @@ Region_shape analyse_region(const Quad_topology& m, const std::vector<int>& face
     } while (h != h0);
   }
   int boundary_vertices = 0;
-  std::vector<int> pinched;
   for (int h : boundary) {
     const int v = m.target[h];
     if (s.vertex_count[v] > 0) {
       ++boundary_vertices;
       if (s.vertex_count[v] > 1) {
-        pinched.push_back(v);
+        ++r.pinches;
         if (r.first_pinch == -1) r.first_pinch = v;
       }
       s.vertex_count[v] = -s.vertex_count[v];  // count each vertex once
     }
   }
-  r.pinches = static_cast<int>(pinched.size());
   // chi of the unpinched surface: each boundary halfedge is one edge and ends at one fan-vertex, so
   // they cancel; what remains are the interior vertices and interior edges.
-  const int interior_vertices = vertices - boundary_vertices;
+  const int interior_vertices = static_cast<int>(s.region_vertices.size()) - boundary_vertices;
   r.chi = interior_vertices - interior_halfedges / 2 + r.faces;
-  for (int f : faces) {
-    const int h0 = m.face_halfedge[f];
-    int h = h0;
-    do {
-      const int v = m.target[h];
-      if (s.vertex_count[v] == 0 && s.vertex_stamp[v] == s.stamp) {
-        s.vertex_count[v] = 1;  // visited
-        if (!m.is_regular_interior(v)) {
-          ++r.irregular;
-          if (r.first_irregular == -1) r.first_irregular = v;
-        }
-      }
-      h = m.next[h];
-    } while (h != h0);
-  }
+  // the interior vertices (no boundary halfedge arrives there), in the order the faces meet them
+  for (int v : s.region_vertices)
+    if (s.vertex_count[v] == 0 && !m.is_regular_interior(v)) {
+      ++r.irregular;
+      if (r.first_irregular == -1) r.first_irregular = v;
+    }
   // Boundary loops and fans. Every halfedge the walk stops at is a boundary halfedge of a region
   // face (the region is closed across the edges that do not separate); its place in the sorted
   // boundary marks it walked.
@@ -213,24 +209,25 @@ inline int opposite_side(const Quad_topology& m, int h) { return m.next[m.next[h
 /// Walks the rows of the region from `corner` (a halfedge whose edge and the previous one bound the
 /// region), one row after the other across the faces' top edges, recording each face's bottom
 /// halfedge; sets the grid's size. False with a reason if a row leaves the region, rows overlap or
-/// differ in length. The faces of the region hold `s.stamp` in `s.face_stamp` on entry.
+/// differ in length (the reason in `*why`, unless `why` is null). The faces of the region hold
+/// `s.stamp` in `s.face_stamp` on entry.
 template <typename Separates>
 bool walk_rows(const Quad_topology& m, std::size_t faces, const Separates& separates, Analysis_scratch& s, int corner,
-               Grid& grid, std::string& why) {
+               Grid& grid, std::string* why) {
   int row_start = corner;
   for (int j = 0;; ++j) {
     int h = row_start, i = 0;
     for (;;) {
       const int f = m.face[h];
       if (f == Quad_topology::null || s.face_stamp[f] != s.stamp) {
-        why = "is not a grid: a row leaves the patch";
+        if (why) *why = "is not a grid: a row leaves the patch";
         return false;
       }
       s.face_stamp[f] = s.stamp - 1;  // visited (stamps only grow, so this is never current)
       grid.bottom.push_back(h);
       ++i;
       if (grid.bottom.size() > faces) {
-        why = "is not a grid: its rows overlap";
+        if (why) *why = "is not a grid: its rows overlap";
         return false;
       }
       const int right = m.next[h];
@@ -240,9 +237,11 @@ bool walk_rows(const Quad_topology& m, std::size_t faces, const Separates& separ
     if (j == 0) {
       grid.cols = i;
     } else if (i != grid.cols) {
-      std::ostringstream out;
-      out << "is not a grid: row " << j << " has " << i << " faces, row 0 has " << grid.cols;
-      why = out.str();
+      if (why) {
+        std::ostringstream out;
+        out << "is not a grid: row " << j << " has " << i << " faces, row 0 has " << grid.cols;
+        *why = out.str();
+      }
       return false;
     }
     const int up = opposite_side(m, row_start);
@@ -257,7 +256,7 @@ bool walk_rows(const Quad_topology& m, std::size_t faces, const Separates& separ
 /// Whether every face of the walked grid has the neighbours its position says: region boundary
 /// exactly on the grid's border, and each row on top of the one before.
 template <typename Separates>
-bool has_consistent_neighbours(const Quad_topology& m, const Separates& separates, const Grid& grid, std::string& why) {
+bool has_consistent_neighbours(const Quad_topology& m, const Separates& separates, const Grid& grid, std::string* why) {
   const int M = grid.cols, N = grid.rows;
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < M; ++i) {
@@ -265,10 +264,12 @@ bool has_consistent_neighbours(const Quad_topology& m, const Separates& separate
       if (separates(h) != (j == 0) || separates(opposite_side(m, h)) != (j == N - 1) ||
           separates(previous(m, h)) != (i == 0) || separates(m.next[h]) != (i == M - 1) ||
           (j > 0 && h != (opposite_side(m, grid.face_bottom(i, j - 1)) ^ 1))) {
-        std::ostringstream out;
-        out << "is not a grid: face " << m.face[h] << " at (" << i << ", " << j << ") of the " << M << " x " << N
-            << " grid has inconsistent neighbours";
-        why = out.str();
+        if (why) {
+          std::ostringstream out;
+          out << "is not a grid: face " << m.face[h] << " at (" << i << ", " << j << ") of the " << M << " x " << N
+              << " grid has inconsistent neighbours";
+          *why = out.str();
+        }
         return false;
       }
     }
@@ -277,7 +278,7 @@ bool has_consistent_neighbours(const Quad_topology& m, const Separates& separate
 
 /// Fills the grid's vertices from its faces; false with a reason if a vertex appears twice (the
 /// region touches itself) or an inner vertex is extraordinary.
-inline bool collect_vertices(const Quad_topology& m, Analysis_scratch& s, Grid& grid, std::string& why) {
+inline bool collect_vertices(const Quad_topology& m, Analysis_scratch& s, Grid& grid, std::string* why) {
   const int M = grid.cols, N = grid.rows;
   grid.vertices.assign(static_cast<std::size_t>(M + 1) * (N + 1), -1);
   for (int j = 0; j < N; ++j)
@@ -294,16 +295,12 @@ inline bool collect_vertices(const Quad_topology& m, Analysis_scratch& s, Grid& 
     for (int i = 0; i <= M; ++i) {
       const int v = grid.vertex(i, j);
       if (s.vertex_stamp[v] == s.stamp) {
-        std::ostringstream out;
-        out << "touches itself at vertex " << v;
-        why = out.str();
+        if (why) *why = "touches itself at vertex " + std::to_string(v);
         return false;
       }
       s.vertex_stamp[v] = s.stamp;
       if (i > 0 && i < M && j > 0 && j < N && !m.is_regular_interior(v)) {
-        std::ostringstream out;
-        out << "contains the extraordinary vertex " << v;
-        why = out.str();
+        if (why) *why = "contains the extraordinary vertex " + std::to_string(v);
         return false;
       }
     }
@@ -313,11 +310,17 @@ inline bool collect_vertices(const Quad_topology& m, Analysis_scratch& s, Grid& 
 }  // namespace grid_walk
 
 /// Builds the grid of the region made of `faces` (a region as in `analyse_region()`), starting at
-/// its corner of smallest vertex index. Returns false with a reason if the region is not an m x n
-/// grid of distinct faces and vertices with regular interior vertices.
+/// its corner of smallest vertex index. Returns false, with the reason in `*why` unless `why` is
+/// null, if the region is not an m x n grid of distinct faces and vertices with regular interior
+/// vertices.
+///
+/// A grid built is a disk without pinch, concave corner or irregular interior vertex, so that
+/// `analyse_region()` finds no defect there either; and the reverse holds for every region seen
+/// (`Region_checker::shape()` keeps a defect where it would not). So this alone tells a grid disk,
+/// at a fraction of the cost of both.
 template <typename Separates>
-bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
-                  Analysis_scratch& s, Grid& grid, std::string& why) {
+bool build_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates, Analysis_scratch& s,
+                Grid& grid, std::string* why) {
   s.reset(m);
   for (int f : faces) s.face_stamp[f] = s.stamp;
   // corner: a halfedge whose edge and the previous one both bound the region
@@ -329,19 +332,29 @@ bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const S
         corner = h;
   }
   if (corner == -1) {
-    why = "has no corner";
+    if (why) *why = "has no corner";
     return false;
   }
-  grid = Grid();
+  grid.cols = grid.rows = 0;
+  grid.bottom.clear();  // the arrays are kept: the checks of the editing stages reuse one grid
   if (!grid_walk::walk_rows(m, faces.size(), separates, s, corner, grid, why)) return false;
   if (grid.bottom.size() != faces.size()) {
-    std::ostringstream out;
-    out << "is not a grid: its " << grid.cols << " x " << grid.rows << " grid covers " << grid.bottom.size()
-        << " of its " << faces.size() << " faces";
-    why = out.str();
+    if (why) {
+      std::ostringstream out;
+      out << "is not a grid: its " << grid.cols << " x " << grid.rows << " grid covers " << grid.bottom.size()
+          << " of its " << faces.size() << " faces";
+      *why = out.str();
+    }
     return false;
   }
   return grid_walk::has_consistent_neighbours(m, separates, grid, why) && grid_walk::collect_vertices(m, s, grid, why);
+}
+
+/// `build_grid()`, with the reason of a failure in `why`.
+template <typename Separates>
+bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
+                  Analysis_scratch& s, Grid& grid, std::string& why) {
+  return build_grid(m, faces, separates, s, grid, &why);
 }
 
 /// Labels the faces of `m` into regions: maximal sets of faces connected across edges that do not
@@ -373,13 +386,8 @@ class Region_checker {
   /// The shape of the region made of `faces`; a region that the analysis finds a grid disk but whose
   /// grid cannot be built keeps a defect (never seen).
   Region_shape shape(const std::vector<int>& faces) {
-    auto separates = [this](int h) { return separates_edge(Quad_topology::edge(h)); };
-    Region_shape r = analyse_region(m_, faces, separates, scratch_);
-    if (r.is_grid_disk()) {
-      Grid grid;
-      std::string why;
-      if (!extract_grid(m_, faces, separates, scratch_, grid, why)) r.irregular += 1;
-    }
+    Region_shape r = analyse_region(m_, faces, separates_halfedge(), scratch_);
+    if (r.is_grid_disk() && !build_grid(m_, faces, separates_halfedge(), scratch_, grid_, nullptr)) r.irregular += 1;
     return r;
   }
 
@@ -426,7 +434,10 @@ class Region_checker {
       region_faces_.clear();  // kept from call to call: flipping and removal check after every operation
       flood_region(
           m_, f, [this](int e) { return separates_edge(e); }, face_stamp_, next_stamp(), region_faces_, stack_);
-      if (shape(region_faces_).defect() != 0) return false;
+      // the grid alone tells a grid disk (see `build_grid()`); the shape is what it replaces
+      const bool grid = build_grid(m_, region_faces_, separates_halfedge(), scratch_, grid_, nullptr);
+      CGAL_assertion(grid == (shape(region_faces_).defect() == 0));
+      if (!grid) return false;
     }
     return true;
   }
@@ -434,6 +445,12 @@ class Region_checker {
   Analysis_scratch& scratch() { return scratch_; }
 
  private:
+  struct Separates_halfedge {
+    const Region_checker* checker;
+    bool operator()(int h) const { return checker->separates_edge(Quad_topology::edge(h)); }
+  };
+  Separates_halfedge separates_halfedge() const { return Separates_halfedge{this}; }
+
   // The face marks are allocated on first use: a check that floods nothing costs nothing per face.
   unsigned next_stamp() {
     if (face_stamp_.size() != static_cast<std::size_t>(m_.number_of_faces())) {
@@ -451,6 +468,7 @@ class Region_checker {
   const Quad_topology& m_;
   const Tracing_state& state_;
   Analysis_scratch scratch_;
+  Grid grid_;  // the last grid built, its arrays kept from check to check
   std::vector<unsigned> face_stamp_;
   std::vector<int> stack_, region_faces_;
   unsigned stamp_ = 0;
