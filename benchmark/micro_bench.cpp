@@ -131,6 +131,49 @@ void raw_walk(benchmark::State& state, std::string mesh) {
   set_rates(state, mg, edges);
 }
 
+// The same walk through the Surface_mesh's own connectivity (its public `next()`, `opposite()` and
+// `target()`) instead of the compact copy: what the stages would pay per step without the copy.
+void raw_walk_surface_mesh(benchmark::State& state, std::string mesh) {
+  Prepared& prep = prepared(mesh);
+  Graph& mg = *prep.mg;
+  const Mesh& g = prep.mesh;
+  mg.clear_paths();
+  mg.add_extraordinary_seeds();
+  mg.trace();
+  const qmp::internal::Quad_topology& t = mg.topology();
+  // the graph numbers halfedges by the mesh's own indices here (a Surface_mesh without garbage)
+  for (int h = 0; h < t.number_of_halfedges(); ++h)
+    if (static_cast<int>(g.target(Mesh::Halfedge_index(h)).idx()) != t.target[h]) {
+      state.SkipWithError("the graph does not number halfedges as the mesh");
+      return;
+    }
+  struct Walk {
+    Mesh::Halfedge_index halfedge;
+    int edges;
+  };
+  std::vector<Walk> walk;
+  std::size_t edges = 0;
+  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) {
+    walk.push_back({Mesh::Halfedge_index(p.first_halfedge), static_cast<int>(p.number_of_edges())});
+    edges += p.number_of_edges();
+  }
+  std::vector<int> owner(t.number_of_edges(), -1);
+  for (auto _ : state) {
+    long long sum = 0;
+    for (std::size_t p = 0; p < walk.size(); ++p) {
+      Mesh::Halfedge_index h = walk[p].halfedge;
+      for (int k = walk[p].edges; k > 0; --k) {
+        owner[h.idx() >> 1] = static_cast<int>(p);
+        sum += g.target(h).idx();
+        h = g.next(g.opposite(g.next(h)));
+      }
+    }
+    benchmark::DoNotOptimize(sum);
+    benchmark::ClobberMemory();
+  }
+  set_rates(state, mg, edges);
+}
+
 // The seeds: one scan of all vertices (proportional to the mesh, not to the traced edges).
 void seeds(benchmark::State& state, std::string mesh) {
   Graph& mg = *prepared(mesh).mg;
@@ -202,6 +245,8 @@ int main(int argc, char** argv) {
   for (const std::string& m : meshes) {
     benchmark::RegisterBenchmark(("trace_mcg/" + m).c_str(), trace_mcg, m)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("raw_walk/" + m).c_str(), raw_walk, m)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("raw_walk_surface_mesh/" + m).c_str(), raw_walk_surface_mesh, m)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("trace_sc/" + m).c_str(), trace_sc, m)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("seeds/" + m).c_str(), seeds, m)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("dihedral_facegraph/" + m).c_str(), dihedral_facegraph, m)
