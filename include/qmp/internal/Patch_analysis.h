@@ -337,6 +337,7 @@ bool build_grid(const Quad_topology& m, const std::vector<int>& faces, const Sep
   }
   grid.cols = grid.rows = 0;
   grid.bottom.clear();  // the arrays are kept: the checks of the editing stages reuse one grid
+  grid.vertices.clear();
   if (!grid_walk::walk_rows(m, faces.size(), separates, s, corner, grid, why)) return false;
   if (grid.bottom.size() != faces.size()) {
     if (why) {
