@@ -196,7 +196,7 @@ namespace {
   std::string why;
   for (const std::vector<int>& r : all_regions(m, s)) {
     const bool analysed = qi::analyse_region(m, r, separates, scratch).is_grid_disk() &&
-                          qi::extract_grid(m, r, separates, scratch, grid, why);
+                          qi::build_grid(m, r, separates, scratch, grid, &why);
     const bool alone = qi::build_grid(m, r, separates, scratch, grid, nullptr);
     if (analysed != alone)
       return ::testing::AssertionFailure()

@@ -146,7 +146,7 @@ Partition_check check_partition(const Quad_topology& m, const std::vector<Label>
     // both tests, each on its own: the checker does not lean on what `build_grid()` says of them
     const Region_shape shape = analyse_region(m, faces, separates, scratch);
     if (!shape.is_grid_disk()) return fail(patch_named() + shape.describe());
-    if (!extract_grid(m, faces, separates, scratch, grid, why)) return fail(patch_named() + why);
+    if (!build_grid(m, faces, separates, scratch, grid, &why)) return fail(patch_named() + why);
   }
   Partition_check ok;
   ok.patches = static_cast<std::size_t>(n);

@@ -75,7 +75,7 @@ std::vector<Patch_grid<FaceGraph>> extract_patch_grids(const FaceGraph& g, FaceP
   for (const auto& entry : patch_faces) {
     internal::Grid grid;
     std::string why;
-    if (!internal::extract_grid(m, entry.second, separates, scratch, grid, why)) {
+    if (!internal::build_grid(m, entry.second, separates, scratch, grid, &why)) {
       std::ostringstream out;
       out << "patch " << entry.first << " " << why;
       throw Partition_failure(out.str());

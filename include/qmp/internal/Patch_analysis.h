@@ -12,7 +12,7 @@
 //   irregular interior vertices of valence != 4.
 // By the discrete Gauss-Bonnet theorem a disk without irregular interior vertex has
 // convex - concave = 4, so a disk with no concave corner, no pinch and no irregular interior vertex
-// has exactly four corners and is an m x n grid; `extract_grid()` then builds it.
+// has exactly four corners and is an m x n grid; `build_grid()` then builds it.
 #ifndef QMP_INTERNAL_PATCH_ANALYSIS_H
 #define QMP_INTERNAL_PATCH_ANALYSIS_H
 
@@ -322,10 +322,11 @@ template <typename Separates>
 bool build_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates, Analysis_scratch& s,
                 Grid& grid, std::string* why) {
   s.reset(m);
-  for (int f : faces) s.face_stamp[f] = s.stamp;
-  // corner: a halfedge whose edge and the previous one both bound the region
+  // in one pass: the region's faces stamped, and its corner, a halfedge whose edge and the previous
+  // one both bound the region
   int corner = -1;
   for (int f : faces) {
+    s.face_stamp[f] = s.stamp;
     int h = m.face_halfedge[f];
     for (int k = 0; k < 4; ++k, h = m.next[h])
       if (separates(h) && separates(grid_walk::previous(m, h)) && (corner == -1 || m.source(h) < m.source(corner)))
@@ -349,13 +350,6 @@ bool build_grid(const Quad_topology& m, const std::vector<int>& faces, const Sep
     return false;
   }
   return grid_walk::has_consistent_neighbours(m, separates, grid, why) && grid_walk::collect_vertices(m, s, grid, why);
-}
-
-/// `build_grid()`, with the reason of a failure in `why`.
-template <typename Separates>
-bool extract_grid(const Quad_topology& m, const std::vector<int>& faces, const Separates& separates,
-                  Analysis_scratch& s, Grid& grid, std::string& why) {
-  return build_grid(m, faces, separates, s, grid, &why);
 }
 
 /// Labels the faces of `m` into regions: maximal sets of faces connected across edges that do not
