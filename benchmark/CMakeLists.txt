@@ -22,7 +22,7 @@ endif()
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(qmp_micro_bench micro_bench.cpp)
+  add_executable(qmp_micro_bench micro_bench.cpp measure.cpp)  # measure.cpp: the cache eviction
   target_link_libraries(qmp_micro_bench PRIVATE qmp::qmp benchmark::benchmark)
   target_compile_definitions(qmp_micro_bench PRIVATE QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()

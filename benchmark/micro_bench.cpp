@@ -14,6 +14,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "measure.h"
+
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -63,14 +65,16 @@ void set_rates(benchmark::State& state, const Graph& mg, std::size_t edges) {
   state.counters["traced_edges"] = static_cast<double>(edges);
 }
 
-// The MCG engine alone (seeds placed outside the timing).
-void trace_mcg(benchmark::State& state, std::string mesh) {
+// The MCG engine alone (seeds placed outside the timing); `cold`: after evicting the caches, as
+// the cold walk below.
+void trace_mcg(benchmark::State& state, std::string mesh, bool cold) {
   Graph& mg = *prepared(mesh).mg;
   std::size_t edges = 0;
   for (auto _ : state) {
     state.PauseTiming();
     mg.clear_paths();
     mg.add_extraordinary_seeds();
+    if (cold) qmp_bench::flush_caches();
     state.ResumeTiming();
     mg.trace();
     state.PauseTiming();
@@ -98,8 +102,10 @@ void trace_sc(benchmark::State& state, std::string mesh) {
   set_rates(state, mg, edges);
 }
 
-// The floor: the same edges walked along straight(), no queue, no checks (as qmp_bench's walk).
-void raw_walk(benchmark::State& state, std::string mesh) {
+// The floor: the same edges walked along straight(), no queue, no checks (as qmp_bench's walk);
+// `cold`: each walk after evicting the caches (qmp_bench's cold walk), so that `trace_mcg_cold`
+// and `raw_walk_cold` compare the two under the same conditions.
+void raw_walk(benchmark::State& state, std::string mesh, bool cold) {
   Graph& mg = *prepared(mesh).mg;
   mg.clear_paths();
   mg.add_extraordinary_seeds();
@@ -116,6 +122,11 @@ void raw_walk(benchmark::State& state, std::string mesh) {
   const qmp::internal::Quad_topology& t = mg.topology();
   std::vector<int> owner(t.number_of_edges(), -1);
   for (auto _ : state) {
+    if (cold) {
+      state.PauseTiming();
+      qmp_bench::flush_caches();
+      state.ResumeTiming();
+    }
     long long sum = 0;
     for (std::size_t p = 0; p < walk.size(); ++p) {
       int h = walk[p].halfedge;
@@ -243,8 +254,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> meshes{"bracket/0", "bracket/1", "bracket/2", "bracket/3"};
   if (std::filesystem::exists(rockerarm)) meshes.push_back("rockerarm");
   for (const std::string& m : meshes) {
-    benchmark::RegisterBenchmark(("trace_mcg/" + m).c_str(), trace_mcg, m)->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark(("raw_walk/" + m).c_str(), raw_walk, m)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("trace_mcg/" + m).c_str(), trace_mcg, m, false)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("raw_walk/" + m).c_str(), raw_walk, m, false)->Unit(benchmark::kMicrosecond);
+    // a fixed count: each iteration evicts the caches (64 MB written, outside the timing), which
+    // Google Benchmark's own count, chosen for 0.5 s of timed runs, would repeat for minutes
+    for (const bool trace : {true, false})
+      benchmark::RegisterBenchmark(((trace ? "trace_mcg_cold/" : "raw_walk_cold/") + m).c_str(),
+                                   trace ? trace_mcg : raw_walk, m, true)
+          ->Unit(benchmark::kMicrosecond)
+          ->Iterations(25);
     benchmark::RegisterBenchmark(("raw_walk_surface_mesh/" + m).c_str(), raw_walk_surface_mesh, m)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("trace_sc/" + m).c_str(), trace_sc, m)->Unit(benchmark::kMicrosecond);
