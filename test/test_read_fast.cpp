@@ -166,6 +166,52 @@ TEST(ReadFast, BinaryPlyIsReadAsCgalReadsIt) {
   EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex "), std::string::npos) << message;
 }
 
+// A list count no file can hold is an error that names the face, on the direct binary path and
+// through CGAL's reader (which a header it does not know sends the file to); before, a negative
+// count made CGAL's reader throw std::length_error (a fuzz finding, test/fuzz/regressions).
+TEST(ReadFast, ImpossibleListCountsAreErrors) {
+  // a unit square; `extra` goes before end_header
+  auto binary = [](const char* count_type, auto count, const std::string& extra = "") {
+    std::string text = std::string("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n") +
+                       "property float y\nproperty float z\nelement face 1\nproperty list " + count_type +
+                       " int vertex_indices\n" + extra + "end_header\n";
+    const float xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    for (const auto& p : xy) {
+      put<float>(text, p[0]);
+      put<float>(text, p[1]);
+      put<float>(text, 0);
+    }
+    put(text, count);
+    for (int v = 0; v < 4; ++v) put<std::int32_t>(text, v);
+    return text;
+  };
+  const std::string good = temporary("count_good.ply");
+  std::ofstream(good, std::ios::binary) << binary("int16", std::int16_t(4));
+  EXPECT_EQ(read_error(good), "(accepted)");
+  const std::string negative = temporary("count_negative.ply");
+  std::ofstream(negative, std::ios::binary) << binary("int16", std::int16_t(-3));
+  EXPECT_EQ(read_error(negative), negative + ": PLY face 0: its list 'vertex_indices' has a negative count (-3)");
+  const std::string huge = temporary("count_huge.ply");
+  std::ofstream(huge, std::ios::binary) << binary("uint", std::uint32_t(4000000000u));
+  EXPECT_NE(read_error(huge).find(huge + ": PLY face 0: its list 'vertex_indices' announces 4000000000 indices, more "
+                                         "than the file's"),
+            std::string::npos)
+      << read_error(huge);
+  // The same negative count in a file that the direct path leaves to CGAL's reader (a third
+  // element, empty)
+  const std::string extra = "element material 0\nproperty float shininess\n";
+  const std::string good_cgal = temporary("count_good_cgal.ply");
+  std::ofstream(good_cgal, std::ios::binary) << binary("int16", std::int16_t(4), extra);
+  EXPECT_EQ(read_error(good_cgal), "(accepted)");
+  const std::string via_cgal = temporary("count_negative_cgal.ply");
+  std::ofstream(via_cgal, std::ios::binary) << binary("int16", std::int16_t(-3), extra);
+  const std::string message = read_error(via_cgal);
+  EXPECT_NE(message.find(via_cgal + ": cannot read the PLY elements (vertex 4, face 1, material 0): a list has a "
+                                    "negative count"),
+            std::string::npos)
+      << message;
+}
+
 TEST(ReadFast, LocatedMessagesAndLargeIndices) {
   const std::string off = temporary("large.off");
   std::ofstream(off) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 99999999999\n";

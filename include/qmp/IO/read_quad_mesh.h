@@ -35,6 +35,7 @@
 #include <iterator>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -514,8 +515,13 @@ void read_ply(std::istream& in, const std::string& file, unsigned long long file
   std::ostringstream cgal_messages;
   std::streambuf* const cerr = std::cerr.rdbuf(cgal_messages.rdbuf());
   bool ok = false;
+  bool negative_count = false;
   try {
     ok = CGAL::IO::read_PLY(in, points, polygons);
+  } catch (const std::length_error&) {
+    // CGAL 5.5 sizes a list by its count, converted to std::size_t: a negative count of a signed
+    // type asks for more than a vector can hold
+    negative_count = true;
   } catch (...) {
     std::cerr.rdbuf(cerr);
     throw;
@@ -525,7 +531,7 @@ void read_ply(std::istream& in, const std::string& file, unsigned long long file
   std::string announced;
   for (const Ply_element& e : elements)
     announced += (announced.empty() ? "" : ", ") + e.name + " " + std::to_string(e.count);
-  std::string why = cgal_messages.str();
+  std::string why = negative_count ? std::string("a list has a negative count") : cgal_messages.str();
   why = why.substr(0, why.find('\n'));
   throw file_error(file, 0,
                    "cannot read the PLY elements (" + announced + ")" + (why.empty() ? "" : ": " + why) +
@@ -721,7 +727,17 @@ bool read_binary_ply(const std::string& file, unsigned long long file_size, std:
   for (unsigned long long i = 0; i < counts[1]; ++i) {
     if (!in.want(head)) return false;
     const long long k = ply_count(in.data() + before, list->bytes, list->kind);
-    if (k < 0) return false;
+    // Counts no file can hold are errors here: CGAL's reader would size its list by them (a
+    // negative one throws std::length_error there, a huge one allocates that much).
+    if (k < 0)
+      throw file_error(file, 0,
+                       "PLY face " + std::to_string(i) + ": its list '" + list->name + "' has a negative count (" +
+                           std::to_string(k) + ")");
+    if (static_cast<unsigned long long>(k) > data_bytes / 4)
+      throw file_error(file, 0,
+                       "PLY face " + std::to_string(i) + ": its list '" + list->name + "' announces " +
+                           std::to_string(k) + " indices, more than the file's " + std::to_string(data_bytes) +
+                           " bytes of data can hold");
     in.skip(head);
     const std::size_t n = static_cast<std::size_t>(k);
     if (!in.want(4 * n + static_cast<std::size_t>(after))) return false;
