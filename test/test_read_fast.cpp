@@ -210,6 +210,13 @@ TEST(ReadFast, ImpossibleListCountsAreErrors) {
                                     "negative count"),
             std::string::npos)
       << message;
+  // A damaged header keyword, which CGAL's reader would skip (dropping the property, misreading the
+  // records: a fuzz finding allocated gigabytes for a list so misread)
+  std::string damaged = binary("int", std::int32_t(4));
+  damaged.replace(damaged.find("property float y"), 8, "prope\x84ty");
+  const std::string bad_keyword = temporary("damaged_keyword.ply");
+  std::ofstream(bad_keyword, std::ios::binary) << damaged;
+  EXPECT_EQ(read_error(bad_keyword), bad_keyword + ":5: PLY header: 'prope?ty' is not a header keyword");
 }
 
 TEST(ReadFast, LocatedMessagesAndLargeIndices) {

@@ -409,6 +409,14 @@ inline void check_ply_header(std::istream& in, const std::string& file) {
     std::istringstream words(line);
     std::string keyword, type, name;
     words >> keyword;
+    // CGAL's reader skips a line it does not know, so that a damaged keyword ("prope?ty") would
+    // silently drop a property and misread every record after it
+    if (!keyword.empty() && keyword != "ply" && keyword != "format" && keyword != "comment" && keyword != "obj_info" &&
+        keyword != "element" && keyword != "property" && keyword != "end_header") {
+      std::string shown;
+      for (unsigned char c : keyword.substr(0, 32)) shown += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
+      throw file_error(file, line_number, "PLY header: '" + shown + "' is not a header keyword");
+    }
     if (keyword == "element") {
       words >> element;
       if (element.empty()) element = "?";
@@ -551,7 +559,8 @@ struct File_closer {
 // element "face" of scalar properties and one list "vertex_indices" or "vertex_index" of int or
 // uint, nothing else. Such a file is read here directly, into what `CGAL::IO::read_PLY()` would
 // give (the same points, the same indices); any other file, or a file that ends early, is left to
-// `CGAL::IO::read_PLY()` (false), for its own result and its error message.
+// `CGAL::IO::read_PLY()` (false), for its own result and its error message. A face whose list count
+// is negative or larger than the file's data could hold is an error here, naming the face.
 struct Ply_binary_property {
   std::string name;
   int bytes = 0;        // of the scalar, or of the list's count
