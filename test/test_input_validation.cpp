@@ -197,7 +197,7 @@ TEST(InputValidation, FoldersAndImpossibleCountsAreInputErrors) {
             std::string::npos);
 }
 
-// PLY errors are one line naming the element, and CGAL's own messages do not reach the terminal.
+// PLY errors are one line naming the element or the record, and nothing reaches the terminal.
 TEST(InputValidation, PlyErrorsNameTheElement) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
@@ -209,8 +209,9 @@ TEST(InputValidation, PlyErrorsNameTheElement) {
   const std::string message = file_error(truncated);
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex 4, face 1)"), std::string::npos)
-      << message;
+  EXPECT_EQ(message, truncated +
+                         ":11: PLY vertex 2: the file ends in the middle of it (the header announces 4 of "
+                         "them); it is truncated or malformed");
   std::string big = header;
   big.replace(big.find("vertex 4"), 8, "vertex 1000000000000");
   const std::string huge = write_temporary("huge.ply", big + "0 0 0\n");

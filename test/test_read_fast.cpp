@@ -1,5 +1,6 @@
 // The fast reader builds the very mesh CGAL's soup conversion builds (every halfedge, edge, vertex
-// and face index), reads binary PLY as CGAL does, and keeps its located messages.
+// and face index), reads PLY (ASCII and binary, either byte order) as CGAL does, and keeps its
+// located messages.
 #include "random_meshes.h"
 #include "test_support.h"
 
@@ -159,16 +160,165 @@ TEST(ReadFast, BinaryPlyIsReadAsCgalReadsIt) {
   EXPECT_EQ(fast_polygons, cgal_polygons);
   EXPECT_EQ(fast_polygons.size(), num_faces(m));
 
-  // A binary file that ends early: CGAL's reader says so, as before.
+  // A binary file that ends early: the record where it ends.
   const std::string truncated = temporary("truncated_binary.ply");
   std::ofstream(truncated, std::ios::binary) << text.substr(0, text.size() - 10);
-  const std::string message = read_error(truncated);
-  EXPECT_NE(message.find(truncated + ": cannot read the PLY elements (vertex "), std::string::npos) << message;
+  EXPECT_EQ(read_error(truncated), truncated + ": PLY face " + std::to_string(num_faces(m) - 1) +
+                                       ": the file ends in the middle of it (the header announces " +
+                                       std::to_string(num_faces(m)) + " of them); it is truncated or malformed");
 }
 
-// A list count no file can hold is an error that names the face, on the direct binary path and
-// through CGAL's reader (which a header it does not know sends the file to); before, a negative
-// count made CGAL's reader throw std::length_error (a fuzz finding, test/fuzz/regressions).
+// The other layouts, read as CGAL's reader reads them: ASCII as CGAL writes it, and binary with the
+// face first and extra elements and lists (before and after the mesh's); then the layouts CGAL's
+// reader does not take, 1- and 2-byte indices and big-endian data, compared with that one.
+TEST(ReadFast, EveryPlyLayoutIsReadAsCgalReadsIt) {
+  Mesh m;
+  qmp::make_polycube(m, {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, 2);
+  auto expect_as_cgal = [](const std::string& file, std::size_t faces) {
+    std::vector<Point> fast_points, cgal_points;
+    std::vector<std::vector<std::size_t>> fast_polygons, cgal_polygons;
+    qmp::IO::read_polygon_soup(file, fast_points, fast_polygons);
+    std::ifstream in(file, std::ios::binary);
+    ASSERT_TRUE(CGAL::IO::read_PLY(in, cgal_points, cgal_polygons)) << file;
+    EXPECT_EQ(fast_points, cgal_points) << file;
+    EXPECT_EQ(fast_polygons, cgal_polygons) << file;
+    EXPECT_EQ(fast_polygons.size(), faces) << file;
+  };
+  const std::string ascii = temporary("cube_ascii.ply");
+  {
+    std::ofstream out(ascii);
+    CGAL::IO::set_ascii_mode(out);
+    out.precision(17);
+    ASSERT_TRUE(CGAL::IO::write_PLY(out, m));
+  }
+  expect_as_cgal(ascii, num_faces(m));
+  expect_reader_matches_soup_conversion(ascii);
+
+  // `reversed`: big-endian; `index_bytes`: 1, 2 or 4
+  auto binary = [&m](bool reversed, int index_bytes) {
+    auto add = [reversed](std::string& s, auto value) {
+      std::string bytes(reinterpret_cast<const char*>(&value), sizeof value);
+      if (reversed) std::reverse(bytes.begin(), bytes.end());
+      s += bytes;
+    };
+    const char* index_type = index_bytes == 1 ? "uchar" : index_bytes == 2 ? "ushort" : "int";
+    std::string text = std::string("ply\nformat ") + (reversed ? "binary_big_endian" : "binary_little_endian") +
+                       " 1.0\nelement material 2\nproperty list uchar int ids\nproperty float shininess\n"
+                       "element face " +
+                       std::to_string(num_faces(m)) + "\nproperty list ushort " + index_type +
+                       " vertex_indices\nproperty list uchar float texcoord\nelement vertex " +
+                       std::to_string(num_vertices(m)) +
+                       "\nproperty double x\nproperty float y\nproperty double z\nproperty list uchar float n\n"
+                       "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    for (int i = 0; i < 2; ++i) {
+      add(text, std::uint8_t(i));
+      for (int k = 0; k < i; ++k) add(text, std::int32_t(k));
+      add(text, 0.5f);
+    }
+    for (Mesh::Face_index f : m.faces()) {
+      add(text, std::uint16_t(4));
+      for (Mesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+        if (index_bytes == 1) add(text, static_cast<std::uint8_t>(v));
+        if (index_bytes == 2) add(text, static_cast<std::uint16_t>(v));
+        if (index_bytes == 4) add(text, static_cast<std::int32_t>(v));
+      }
+      add(text, std::uint8_t(2));
+      add(text, 0.25f);
+      add(text, 0.75f);
+    }
+    for (Mesh::Vertex_index v : m.vertices()) {
+      add(text, m.point(v).x());
+      add(text, static_cast<float>(m.point(v).y()));
+      add(text, m.point(v).z());
+      add(text, std::uint8_t(1));
+      add(text, 1.0f);
+    }
+    add(text, std::int32_t(0));
+    add(text, std::int32_t(1));
+    return text;
+  };
+  ASSERT_LT(num_vertices(m), 256u);
+  // CGAL's reader takes 4-byte indices only: the other layouts are compared with that one
+  const std::string reference = temporary("layout_le_4.ply");
+  std::ofstream(reference, std::ios::binary) << binary(false, 4);
+  expect_as_cgal(reference, num_faces(m));
+  std::vector<Point> reference_points;
+  std::vector<std::vector<std::size_t>> reference_polygons;
+  qmp::IO::read_polygon_soup(reference, reference_points, reference_polygons);
+  for (Mesh::Vertex_index v : m.vertices())
+    EXPECT_EQ(reference_points[v], Point(m.point(v).x(), static_cast<float>(m.point(v).y()), m.point(v).z()));
+  for (bool big_endian : {false, true})
+    for (int index_bytes : {1, 2, 4}) {
+      const std::string file =
+          temporary(std::string("layout_") + (big_endian ? "be_" : "le_") + std::to_string(index_bytes) + ".ply");
+      std::ofstream(file, std::ios::binary) << binary(big_endian, index_bytes);
+      std::vector<Point> points;
+      std::vector<std::vector<std::size_t>> polygons;
+      qmp::IO::read_polygon_soup(file, points, polygons);
+      EXPECT_EQ(points, reference_points) << file;
+      EXPECT_EQ(polygons, reference_polygons) << file;
+      EXPECT_EQ(read_error(file), "(accepted)");
+    }
+}
+
+// What the header gets wrong is an error of its line; a record that disagrees with the header, of
+// the record (and in ASCII of its line).
+TEST(ReadFast, PlyHeaderAndRecordErrors) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string records = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  auto error = [](const std::string& name, const std::string& text) {
+    const std::string file = temporary(name);
+    std::ofstream(file, std::ios::binary) << text;
+    const std::string message = read_error(file);
+    return message.rfind(file, 0) == 0 ? message.substr(file.size()) : message;
+  };
+  auto edited = [](std::string s, const std::string& from, const std::string& to) {
+    return s.replace(s.find(from), from.size(), to);
+  };
+  EXPECT_EQ(error("h_good.ply", header + records), "(accepted)");
+  std::string crlf;
+  for (char c : header + records) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(error("h_crlf.ply", crlf), "(accepted)");
+  EXPECT_EQ(error("h_wrapped.ply", header + edited(records, "4 0 1 2 3", "4 0 1\n2 3")), "(accepted)");
+  EXPECT_EQ(error("h_magic.ply", "plx" + header.substr(3) + records),
+            ":1: not a PLY file: its first line should be 'ply'");
+  EXPECT_EQ(error("h_format.ply", edited(header, "ascii", "binary_middle_endian") + records),
+            ":2: PLY header: unknown format 'binary_middle_endian'");
+  EXPECT_EQ(error("h_no_format.ply", edited(header, "format ascii 1.0\n", "") + records),
+            ":8: the PLY header has no 'format' line");
+  EXPECT_EQ(error("h_type.ply", edited(header, "property float y", "property real y") + records),
+            ":5: PLY header: unknown type 'real'");
+  EXPECT_EQ(
+      error("h_second_vertex.ply", edited(header, "element face 1", "element vertex 1\nelement face 1") + records),
+      ":7: PLY header: a second element 'vertex'");
+  EXPECT_EQ(error("h_second_x.ply", edited(header, "property float y", "property float x") + records),
+            ":5: PLY header: a second property 'x' in element 'vertex'");
+  EXPECT_EQ(error("h_no_y.ply", edited(header, "property float y\n", "") + edited(records, "1 1 0", "1 1")),
+            ": the PLY element 'vertex' has no property 'y'");
+  EXPECT_EQ(error("h_no_indices.ply", edited(header, "vertex_indices", "vertex_ids") + records),
+            ": the PLY element 'face' has no list 'vertex_indices'");
+  EXPECT_EQ(error("h_float_indices.ply", edited(header, "uchar int", "uchar float") + records),
+            ":8: PLY header: face property 'vertex_indices' should be a list of integers, it is 'property list uchar "
+            "float vertex_indices'");
+  EXPECT_EQ(error("h_float_count.ply", edited(header, "uchar int", "float int") + records),
+            ":8: PLY header: list count type 'float' is not an integer type");
+  EXPECT_EQ(error("h_no_end.ply", edited(header, "end_header\n", "")), ":8: the PLY header has no 'end_header'");
+  EXPECT_EQ(error("r_value.ply", header + edited(records, "1 1 0", "1 x 0")),
+            ":12: PLY vertex 2: coordinate 'y' should be a number, it is 'x'");
+  EXPECT_EQ(error("r_extra.ply", header + edited(records, "0 1 0", "0 1 0 7")),
+            ":13: PLY vertex 3: the line holds more values than the header's 3 properties of 'vertex'");
+  EXPECT_EQ(error("r_index.ply", header + edited(records, "4 0 1 2 3", "4 0 1 2 3.5")),
+            ":14: PLY face 0: an index of 'vertex_indices' should be an integer, it is '3.5'");
+  EXPECT_EQ(error("r_short.ply", header + edited(records, "4 0 1 2 3", "4 0 1 2")),
+            ":14: PLY face 0: the file ends in the middle of it (the header announces 1 of them); it is truncated or "
+            "malformed");
+}
+
+// A list count no file can hold is an error that names the face, before anything is sized by it;
+// before, a negative count made CGAL's reader throw std::length_error and a huge one allocate that
+// much (fuzz findings, test/fuzz/regressions).
 TEST(ReadFast, ImpossibleListCountsAreErrors) {
   // a unit square; `extra` goes before end_header
   auto binary = [](const char* count_type, auto count, const std::string& extra = "") {
@@ -197,19 +347,24 @@ TEST(ReadFast, ImpossibleListCountsAreErrors) {
                                          "than the file's"),
             std::string::npos)
       << read_error(huge);
-  // The same negative count in a file that the direct path leaves to CGAL's reader (a third
-  // element, empty)
+  // The same counts in a file with a third element (empty), a layout that once went to CGAL's
+  // reader, which a negative count made throw std::length_error
   const std::string extra = "element material 0\nproperty float shininess\n";
-  const std::string good_cgal = temporary("count_good_cgal.ply");
-  std::ofstream(good_cgal, std::ios::binary) << binary("int16", std::int16_t(4), extra);
-  EXPECT_EQ(read_error(good_cgal), "(accepted)");
-  const std::string via_cgal = temporary("count_negative_cgal.ply");
-  std::ofstream(via_cgal, std::ios::binary) << binary("int16", std::int16_t(-3), extra);
-  const std::string message = read_error(via_cgal);
-  EXPECT_NE(message.find(via_cgal + ": cannot read the PLY elements (vertex 4, face 1, material 0): a list has a "
-                                    "negative count"),
-            std::string::npos)
-      << message;
+  const std::string good_extra = temporary("count_good_extra.ply");
+  std::ofstream(good_extra, std::ios::binary) << binary("int16", std::int16_t(4), extra);
+  EXPECT_EQ(read_error(good_extra), "(accepted)");
+  const std::string negative_extra = temporary("count_negative_extra.ply");
+  std::ofstream(negative_extra, std::ios::binary) << binary("int16", std::int16_t(-3), extra);
+  EXPECT_EQ(read_error(negative_extra),
+            negative_extra + ": PLY face 0: its list 'vertex_indices' has a negative count (-3)");
+  // ASCII, where CGAL's reader allocated a huge count (16 GB for this one): the file ends first
+  const std::string ascii_huge = temporary("count_huge_ascii.ply");
+  std::ofstream(ascii_huge) << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                               "property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n"
+                               "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4000000000 0 1 2 3\n";
+  EXPECT_EQ(read_error(ascii_huge), ascii_huge +
+                                        ":14: PLY face 0: the file ends in the middle of it (the header "
+                                        "announces 1 of them); it is truncated or malformed");
   // A damaged header keyword, which CGAL's reader would skip (dropping the property, misreading the
   // records: a fuzz finding allocated gigabytes for a list so misread)
   std::string damaged = binary("int", std::int32_t(4));

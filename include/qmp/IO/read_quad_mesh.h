@@ -1,10 +1,11 @@
 // Reading quad meshes from OFF, OBJ and PLY files, with errors that say where the file is wrong.
 //
 // CGAL's soup readers answer a malformed file with `false` and nothing more; a user with a
-// 50,000-face file needs to know which line and which element. So OFF and OBJ, the two text formats
-// our meshes come in, are parsed here with line numbers, and PLY (often binary) goes through
-// `CGAL::IO::read_PLY`. Whatever the format, the soup is then checked by `validate_quad_soup()`
-// and only a valid soup becomes a mesh, with vertices and faces in the file's order.
+// 50,000-face file needs to know which line and which element. So the three formats are parsed
+// here: OFF and OBJ with line numbers, PLY (ASCII or binary, either byte order) with its header
+// lines and record numbers (why not through `CGAL::IO::read_PLY`: see `read_ply()`). Whatever the
+// format, the soup is then checked by `validate_quad_soup()` and only a valid soup becomes a mesh,
+// with vertices and faces in the file's order.
 //
 // Speed: the text is read in blocks and split into lines and tokens in place (no stream, no string
 // per line), the faces go into one flat array (no vector per face), and a `CGAL::Surface_mesh` is
@@ -15,7 +16,6 @@
 
 #include <qmp/validate_quad_mesh.h>
 
-#include <CGAL/IO/PLY.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -30,8 +30,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <iterator>
 #include <memory>
 #include <sstream>
@@ -395,47 +393,6 @@ void read_obj(Text_lines& in, const std::string& file, unsigned long long file_s
   if (points.empty() && polygons.size() == 0) throw file_error(file, 0, "the file holds no vertex and no face");
 }
 
-// CGAL's PLY reader (CGAL 5.5) trusts the header in two ways that crash on a bad file: it adds
-// each "property" to the last "element" without checking that there is one (back() on an empty
-// vector), and it reads the vertex coordinates x, y, z as float or double without checking their
-// type (a null pointer from a dynamic_cast for `property int z`). The header is checked here
-// first, and the stream rewound.
-inline void check_ply_header(std::istream& in, const std::string& file) {
-  std::string line;
-  std::size_t line_number = 0;
-  std::string element;
-  while (std::getline(in, line)) {
-    ++line_number;
-    std::istringstream words(line);
-    std::string keyword, type, name;
-    words >> keyword;
-    // CGAL's reader skips a line it does not know, so that a damaged keyword ("prope?ty") would
-    // silently drop a property and misread every record after it
-    if (!keyword.empty() && keyword != "ply" && keyword != "format" && keyword != "comment" && keyword != "obj_info" &&
-        keyword != "element" && keyword != "property" && keyword != "end_header") {
-      std::string shown;
-      for (unsigned char c : keyword.substr(0, 32)) shown += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
-      throw file_error(file, line_number, "PLY header: '" + shown + "' is not a header keyword");
-    }
-    if (keyword == "element") {
-      words >> element;
-      if (element.empty()) element = "?";
-    }
-    if (keyword == "property") {
-      if (element.empty()) throw file_error(file, line_number, "PLY header: a property before any element");
-      words >> type >> name;
-      if (element == "vertex" && (name == "x" || name == "y" || name == "z") && type != "float" && type != "float32" &&
-          type != "double" && type != "float64")
-        throw file_error(
-            file, line_number,
-            "PLY header: vertex coordinate '" + name + "' of type '" + type + "'; qmp reads float and double");
-    }
-    if (keyword == "end_header") break;
-  }
-  in.clear();
-  in.seekg(0);
-}
-
 inline std::string lowercase_extension(const std::string& file) {
   const std::size_t dot = file.find_last_of('.');
   if (dot == std::string::npos || (file.find_last_of('/') != std::string::npos && dot < file.find_last_of('/')))
@@ -470,82 +427,6 @@ inline unsigned long long checked_file_size(const std::string& file) {
   return ec ? 0 : static_cast<unsigned long long>(size);
 }
 
-// An element of a PLY header: its name and count.
-struct Ply_element {
-  std::string name;
-  unsigned long long count = 0;
-};
-
-// The elements of the PLY header of `in` (rewound after). Checked against the file's size, so that
-// a header announcing more than the file holds gives an error naming the element, not an
-// allocation of that size. \throws Invalid_mesh_error for a header without end or count.
-inline std::vector<Ply_element> ply_elements(std::istream& in, const std::string& file, unsigned long long file_size) {
-  std::vector<Ply_element> elements;
-  std::string line;
-  std::size_t line_number = 0;
-  std::vector<Token> t;
-  bool ended = false;
-  while (!ended && std::getline(in, line)) {
-    ++line_number;
-    split_tokens(line, t);
-    if (t.empty()) continue;
-    ended = t[0] == "end_header";
-    if (t[0] != "element") continue;
-    long long count = -1;
-    if (t.size() < 3 || !parse_index(t[2], count) || count < 0)
-      throw file_error(file, line_number, "PLY element without a count: '" + line + "'");
-    elements.push_back({t[1].str(), static_cast<unsigned long long>(count)});
-    if (elements.back().count > file_size)  // every element takes at least one byte
-      throw file_error(file, line_number,
-                       "PLY element '" + elements.back().name + "' announces " + std::to_string(count) +
-                           " items, more than a file of " + std::to_string(file_size) + " bytes can hold");
-  }
-  if (!ended) throw file_error(file, line_number, "the PLY header has no 'end_header'");
-  in.clear();
-  in.seekg(0);
-  return elements;
-}
-
-// CGAL's PLY reader, its messages on std::cerr kept from the terminal: a failure is one line that
-// names the elements the header announces.
-template <typename Point>
-void read_ply(std::istream& in, const std::string& file, unsigned long long file_size, std::vector<Point>& points,
-              std::vector<std::vector<std::size_t>>& polygons) {
-  check_ply_header(in, file);  // what CGAL 5.5's reader would crash on
-  const std::vector<Ply_element> elements = ply_elements(in, file, file_size);
-  auto has = [&](const char* name) {
-    return std::any_of(elements.begin(), elements.end(), [&](const Ply_element& e) { return e.name == name; });
-  };
-  if (!has("vertex")) throw file_error(file, 0, "the PLY header has no element 'vertex'");
-  if (!has("face")) throw file_error(file, 0, "the PLY header has no element 'face'");
-  points.clear();
-  polygons.clear();
-  std::ostringstream cgal_messages;
-  std::streambuf* const cerr = std::cerr.rdbuf(cgal_messages.rdbuf());
-  bool ok = false;
-  bool negative_count = false;
-  try {
-    ok = CGAL::IO::read_PLY(in, points, polygons);
-  } catch (const std::length_error&) {
-    // CGAL 5.5 sizes a list by its count, converted to std::size_t: a negative count of a signed
-    // type asks for more than a vector can hold
-    negative_count = true;
-  } catch (...) {
-    std::cerr.rdbuf(cerr);
-    throw;
-  }
-  std::cerr.rdbuf(cerr);
-  if (ok) return;
-  std::string announced;
-  for (const Ply_element& e : elements)
-    announced += (announced.empty() ? "" : ", ") + e.name + " " + std::to_string(e.count);
-  std::string why = negative_count ? std::string("a list has a negative count") : cgal_messages.str();
-  why = why.substr(0, why.find('\n'));
-  throw file_error(file, 0,
-                   "cannot read the PLY elements (" + announced + ")" + (why.empty() ? "" : ": " + why) +
-                       "; the file is truncated or malformed");
-}
-
 }  // namespace internal
 
 namespace internal {
@@ -554,22 +435,32 @@ struct File_closer {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
-// Binary little-endian PLY with the layout mesh writers use (CGAL, Blender, MeshLab, ...): one
-// element "vertex" of scalar properties among which x, y and z (float or double), then one
-// element "face" of scalar properties and one list "vertex_indices" or "vertex_index" of int or
-// uint, nothing else. Such a file is read here directly, into what `CGAL::IO::read_PLY()` would
-// give (the same points, the same indices); any other file, or a file that ends early, is left to
-// `CGAL::IO::read_PLY()` (false), for its own result and its error message. A face whose list count
-// is negative or larger than the file's data could hold is an error here, naming the face.
-struct Ply_binary_property {
+// PLY, read here in all its formats (ascii, binary_little_endian, binary_big_endian) and layouts:
+// elements in any order, the ones other than "vertex" and "face" skipped, scalars and lists of any
+// type, the face's list "vertex_indices" (or "vertex_index") of any integer type. CGAL 5.5's reader,
+// which this replaces, trusted the file: a property before any element, integer coordinates, a
+// negative list count or a huge one crashed it or made it allocate what the count said, and a
+// header line it did not know was skipped, the records after it misread. Here the header is checked
+// line by line, a list count no file could hold is an error naming the record before anything is
+// allocated, and every other error gives the record, and in ASCII the line, where the file is wrong.
+// The result is what `CGAL::IO::read_PLY()` gives for a file both read (tests compare the two).
+struct Ply_property {
   std::string name;
-  int bytes = 0;        // of the scalar, or of the list's count
-  char kind = 0;        // 'i' signed, 'u' unsigned, 'f' float
-  int index_bytes = 0;  // a list: of each index (0: a scalar)
-  char index_kind = 0;
+  std::string type;    // as the header writes it (for messages)
+  int bytes = 0;       // of the scalar, or of the list's count
+  char kind = 0;       // 'i' signed, 'u' unsigned, 'f' float
+  int item_bytes = 0;  // a list: of each item (0: a scalar)
+  char item_kind = 0;
+  bool is_list() const { return item_bytes != 0; }
 };
 
-inline bool ply_binary_type(const std::string& type, int& bytes, char& kind) {
+struct Ply_element {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<Ply_property> properties;
+};
+
+inline bool ply_type(const std::string& type, int& bytes, char& kind) {
   static const struct {
     const char *a, *b;
     int bytes;
@@ -586,8 +477,125 @@ inline bool ply_binary_type(const std::string& type, int& bytes, char& kind) {
   return false;
 }
 
-inline bool all_digits(const Token& t) {
-  return t.size() > 0 && std::all_of(t.begin, t.end, [](char c) { return c >= '0' && c <= '9'; });
+// Text of the file as a message shows it: at most `limit` bytes, unprintable ones as '?'.
+inline std::string printable(const std::string& text, std::size_t limit = 32) {
+  std::string shown;
+  for (unsigned char c : text.substr(0, limit)) shown += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
+  return shown;
+}
+
+// The header of a PLY file, read through `in` up to its "end_header" line included. The element
+// counts are checked against the file's size (every record takes at least one byte), so that a
+// header announcing more than the file holds is an error naming the element, not an allocation.
+inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::string& file, unsigned long long file_size,
+                                                char& format) {
+  std::vector<Token>& t = in.tokens;
+  if (!in.next() || (split_tokens(in.begin(), in.end(), t), t.empty()) || t[0] != "ply")
+    throw file_error(file, 1, "not a PLY file: its first line should be 'ply'");
+  std::vector<Ply_element> elements;
+  format = 0;
+  for (;;) {
+    if (!in.next()) throw file_error(file, in.line_number, "the PLY header has no 'end_header'");
+    split_tokens(in.begin(), in.end(), t);
+    if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
+    const std::size_t line = in.line_number;
+    if (t[0] == "end_header") break;
+    if (t[0] == "format") {
+      if (t.size() < 2 || format != 0) throw file_error(file, line, "PLY header: a second or empty 'format' line");
+      if (t[1] == "ascii")
+        format = 'a';
+      else if (t[1] == "binary_little_endian")
+        format = 'l';
+      else if (t[1] == "binary_big_endian")
+        format = 'b';
+      else
+        throw file_error(file, line, "PLY header: unknown format '" + printable(t[1].str()) + "'");
+    } else if (t[0] == "element") {
+      long long count = -1;
+      if (t.size() < 3 || !parse_index(t[2], count) || count < 0)
+        throw file_error(file, line, "PLY element without a count: '" + printable(in.line(), 80) + "'");
+      const std::string name = t[1].str();
+      for (const Ply_element& e : elements)
+        if (e.name == name) throw file_error(file, line, "PLY header: a second element '" + printable(name) + "'");
+      if (static_cast<unsigned long long>(count) > file_size)
+        throw file_error(file, line,
+                         "PLY element '" + printable(name) + "' announces " + std::to_string(count) +
+                             " items, more than a file of " + std::to_string(file_size) + " bytes can hold");
+      elements.push_back({name, static_cast<unsigned long long>(count), {}});
+    } else if (t[0] == "property") {
+      if (elements.empty()) throw file_error(file, line, "PLY header: a property before any element");
+      Ply_property p;
+      const bool list = t.size() > 1 && t[1] == "list";
+      if (t.size() < (list ? 5u : 3u))
+        throw file_error(file, line, "PLY header: an incomplete property: '" + printable(in.line(), 80) + "'");
+      p.type = t[1].str();
+      p.name = t[list ? 4 : 2].str();
+      if (list) {
+        if (!ply_type(t[2].str(), p.bytes, p.kind) || p.kind == 'f')
+          throw file_error(file, line,
+                           "PLY header: list count type '" + printable(t[2].str()) + "' is not an integer type");
+        if (!ply_type(t[3].str(), p.item_bytes, p.item_kind))
+          throw file_error(file, line, "PLY header: unknown type '" + printable(t[3].str()) + "'");
+      } else if (!ply_type(p.type, p.bytes, p.kind)) {
+        throw file_error(file, line, "PLY header: unknown type '" + printable(p.type) + "'");
+      }
+      Ply_element& e = elements.back();
+      for (const Ply_property& q : e.properties)
+        if (q.name == p.name)
+          throw file_error(
+              file, line,
+              "PLY header: a second property '" + printable(p.name) + "' in element '" + printable(e.name) + "'");
+      if (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z") && (list || p.kind != 'f'))
+        throw file_error(file, line,
+                         "PLY header: vertex coordinate '" + p.name + "' of type '" + printable(p.type) +
+                             "'; qmp reads float and double");
+      if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index") && (!list || p.item_kind == 'f'))
+        throw file_error(file, line,
+                         "PLY header: face property '" + p.name + "' should be a list of integers, it is '" +
+                             printable(in.line(), 80) + "'");
+      e.properties.push_back(p);
+    } else {
+      // CGAL's reader skipped a line it did not know, so that a damaged keyword ("prope?ty") would
+      // silently drop a property and misread every record after it
+      throw file_error(file, line, "PLY header: '" + printable(t[0].str()) + "' is not a header keyword");
+    }
+  }
+  if (format == 0) throw file_error(file, in.line_number, "the PLY header has no 'format' line");
+  return elements;
+}
+
+// A scalar of a binary PLY, of `bytes` bytes and `kind` 'i', 'u' or 'f', its bytes reversed when
+// the file's byte order is not the machine's.
+template <typename T>
+T ply_load(const unsigned char* p, bool reversed) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (reversed) std::reverse(b, b + sizeof(T));
+  T t;
+  std::memcpy(&t, b, sizeof(T));
+  return t;
+}
+
+inline double ply_real(const unsigned char* p, int bytes, bool reversed) {
+  return bytes == 8 ? ply_load<double>(p, reversed) : static_cast<double>(ply_load<float>(p, reversed));
+}
+
+inline long long ply_integer(const unsigned char* p, int bytes, char kind, bool reversed) {
+  switch (bytes) {
+    case 1:
+      return kind == 'u' ? ply_load<std::uint8_t>(p, reversed) : ply_load<std::int8_t>(p, reversed);
+    case 2:
+      return kind == 'u' ? ply_load<std::uint16_t>(p, reversed) : ply_load<std::int16_t>(p, reversed);
+    default:
+      return kind == 'u' ? ply_load<std::uint32_t>(p, reversed) : ply_load<std::int32_t>(p, reversed);
+  }
+}
+
+inline bool machine_is_little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
 }
 
 // Blocks of a binary file, at least `n` bytes of them at `data()` after `want(n)`.
@@ -616,151 +624,216 @@ class Binary_blocks {
   std::size_t position_ = 0, filled_ = 0;
 };
 
-template <typename T>
-T ply_load(const unsigned char* p) {
-  T t;
-  std::memcpy(&t, p, sizeof(T));
-  return t;
+// What a reader of PLY records does with each property: a coordinate, the face's indices, or
+// nothing.
+struct Ply_roles {
+  std::vector<int> coordinate;  // per vertex property: 0, 1, 2 for x, y, z, else -1
+  std::size_t index_list = 0;   // the face property that holds the indices
+};
+
+inline Invalid_mesh_error ply_record_error(const std::string& file, std::size_t line, const Ply_element& e,
+                                           unsigned long long i, const std::string& what) {
+  return file_error(file, line, "PLY " + printable(e.name) + " " + std::to_string(i) + ": " + what);
 }
 
-inline double ply_coordinate(const unsigned char* p, int bytes) {
-  return bytes == 8 ? ply_load<double>(p) : static_cast<double>(ply_load<float>(p));
+inline std::string ply_ends_early(const Ply_element& e) {
+  return "the file ends in the middle of it (the header announces " + std::to_string(e.count) +
+         " of them); it is truncated or malformed";
 }
 
-// An unsigned count, or -1 for a negative one.
-inline long long ply_count(const unsigned char* p, int bytes, char kind) {
-  switch (bytes) {
-    case 1:
-      return kind == 'u' ? ply_load<std::uint8_t>(p) : ply_load<std::int8_t>(p);
-    case 2:
-      return kind == 'u' ? ply_load<std::uint16_t>(p) : ply_load<std::int16_t>(p);
-    default:
-      return kind == 'u' ? ply_load<std::uint32_t>(p) : ply_load<std::int32_t>(p);
+template <typename Point>
+void read_ply_binary(std::FILE* f, long data_start, const std::string& file, unsigned long long file_size,
+                     bool reversed, const std::vector<Ply_element>& elements, const Ply_roles& roles,
+                     std::vector<Point>& points, Flat_polygons& polygons) {
+  if (std::fseek(f, data_start, SEEK_SET) != 0) throw file_error(file, 0, "cannot seek to the PLY data");
+  const unsigned long long data_bytes = file_size > static_cast<unsigned long long>(data_start)
+                                            ? file_size - static_cast<unsigned long long>(data_start)
+                                            : 0;
+  Binary_blocks in(f, data_bytes);
+  for (const Ply_element& e : elements) {
+    const bool vertex = e.name == "vertex", face = e.name == "face";
+    std::size_t fixed = 0;  // the record's size when it has no list
+    bool has_list = false;
+    for (const Ply_property& p : e.properties) {
+      fixed += static_cast<std::size_t>(p.bytes);
+      has_list = has_list || p.is_list();
+    }
+    if (!has_list && fixed == 0) continue;  // records of no bytes
+    if (vertex)
+      points.reserve(static_cast<std::size_t>(
+          std::min<unsigned long long>(e.count, data_bytes / std::max<std::size_t>(fixed, 1))));
+    if (face) {
+      const std::size_t most =
+          static_cast<std::size_t>(std::min<unsigned long long>(e.count, data_bytes / std::max<std::size_t>(fixed, 1)));
+      polygons.ends.reserve(most);
+      polygons.indices.reserve(4 * most);
+    }
+    double xyz[3] = {0, 0, 0};
+    for (unsigned long long i = 0; i < e.count; ++i) {
+      if (!has_list) {  // one read of the whole record
+        if (!in.want(fixed)) throw ply_record_error(file, 0, e, i, ply_ends_early(e));
+        if (vertex) {
+          const unsigned char* p = in.data();
+          for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            if (roles.coordinate[k] >= 0) xyz[roles.coordinate[k]] = ply_real(p, e.properties[k].bytes, reversed);
+            p += e.properties[k].bytes;
+          }
+          points.emplace_back(xyz[0], xyz[1], xyz[2]);
+        }
+        in.skip(fixed);
+        continue;
+      }
+      for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const Ply_property& p = e.properties[k];
+        const std::size_t bytes = static_cast<std::size_t>(p.bytes);
+        if (!in.want(bytes)) throw ply_record_error(file, 0, e, i, ply_ends_early(e));
+        if (!p.is_list()) {
+          if (vertex && roles.coordinate[k] >= 0) xyz[roles.coordinate[k]] = ply_real(in.data(), p.bytes, reversed);
+          in.skip(bytes);
+          continue;
+        }
+        const bool indices = face && k == roles.index_list;
+        const long long n = ply_integer(in.data(), p.bytes, p.kind, reversed);
+        // Counts no file can hold are errors before anything is sized by them
+        if (n < 0)
+          throw ply_record_error(
+              file, 0, e, i, "its list '" + printable(p.name) + "' has a negative count (" + std::to_string(n) + ")");
+        if (static_cast<unsigned long long>(n) > data_bytes / static_cast<unsigned long long>(p.item_bytes))
+          throw ply_record_error(file, 0, e, i,
+                                 "its list '" + printable(p.name) + "' announces " + std::to_string(n) +
+                                     (indices ? " indices" : " items") + ", more than the file's " +
+                                     std::to_string(data_bytes) + " bytes of data can hold");
+        in.skip(bytes);
+        const std::size_t items = static_cast<std::size_t>(n) * static_cast<std::size_t>(p.item_bytes);
+        if (!in.want(items)) throw ply_record_error(file, 0, e, i, ply_ends_early(e));
+        if (indices) {
+          const unsigned char* q = in.data();
+          for (long long j = 0; j < n; ++j, q += p.item_bytes)
+            polygons.push_back(static_cast<std::size_t>(ply_integer(q, p.item_bytes, p.item_kind, reversed)));
+          polygons.end_polygon();
+        }
+        in.skip(items);
+      }
+      if (vertex) points.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
   }
 }
 
 template <typename Point>
-bool read_binary_ply(const std::string& file, unsigned long long file_size, std::vector<Point>& points,
-                     Flat_polygons& polygons) {
-  const std::unique_ptr<std::FILE, File_closer> f(std::fopen(file.c_str(), "rb"));
-  if (!f) return false;
-  Text_lines header(f.get());
-  std::vector<Token>& t = header.tokens;
-  if (!header.next()) return false;
-  split_tokens(header.begin(), header.end(), t);
-  if (t.empty() || t[0] != "ply") return false;
-  if (!header.next()) return false;
-  split_tokens(header.begin(), header.end(), t);
-  if (t.size() < 3 || t[0] != "format" || t[1] != "binary_little_endian") return false;
-  std::vector<std::string> elements;
-  std::vector<unsigned long long> counts;
-  std::vector<std::vector<Ply_binary_property>> properties;
-  for (;;) {
-    if (!header.next()) return false;
-    split_tokens(header.begin(), header.end(), t);
-    if (t.empty()) return false;
-    if (t[0] == "end_header") break;
-    if (t[0] == "element") {
-      if (t.size() < 3 || !all_digits(t[2]) || t[2].size() > 18) return false;
-      elements.push_back(t[1].str());
-      counts.push_back(std::stoull(t[2].str()));
-      properties.emplace_back();
-    } else if (t[0] == "property") {
-      if (elements.empty() || t.size() < 3) return false;
-      Ply_binary_property p;
-      if (t[1] == "list") {
-        if (t.size() < 5 || !ply_binary_type(t[2].str(), p.bytes, p.kind) || p.kind == 'f' ||
-            !ply_binary_type(t[3].str(), p.index_bytes, p.index_kind) || p.index_bytes != 4 || p.index_kind == 'f')
-          return false;
-        p.name = t[4].str();
-      } else {
-        if (!ply_binary_type(t[1].str(), p.bytes, p.kind)) return false;
-        p.name = t[2].str();
+void read_ply_ascii(Text_lines& in, const std::string& file, unsigned long long file_size,
+                    const std::vector<Ply_element>& elements, const Ply_roles& roles, std::vector<Point>& points,
+                    Flat_polygons& polygons) {
+  // A record starts on a new line and may go on over the next ones; values left on its last line
+  // mean the records and the header disagree.
+  std::vector<Token>& t = in.tokens;
+  std::size_t next = 0;  // in `t`
+  t.clear();
+  for (const Ply_element& e : elements) {
+    const bool vertex = e.name == "vertex", face = e.name == "face";
+    // every value takes at least two bytes ("0 ")
+    const std::size_t most = static_cast<std::size_t>(
+        std::min<unsigned long long>(e.count, file_size / (2 * std::max<std::size_t>(e.properties.size(), 1)) + 1));
+    if (vertex) points.reserve(most);
+    if (face) {
+      polygons.ends.reserve(most);
+      polygons.indices.reserve(4 * most);
+    }
+    for (unsigned long long i = 0; i < e.count; ++i) {
+      auto value = [&]() -> const Token& {
+        while (next == t.size()) {
+          if (!in.next_with_tokens()) throw ply_record_error(file, in.line_number, e, i, ply_ends_early(e));
+          next = 0;
+        }
+        return t[next++];
+      };
+      auto integer = [&](const Ply_property& p, const char* what) {
+        const Token& v = value();
+        long long n = 0;
+        if (!parse_index(v, n) || v.end != std::find(v.begin, v.end, '/'))
+          throw ply_record_error(file, in.line_number, e, i,
+                                 std::string(what) + " of '" + printable(p.name) + "' should be an integer, it is '" +
+                                     printable(v.str()) + "'");
+        return n;
+      };
+      double xyz[3] = {0, 0, 0};
+      for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const Ply_property& p = e.properties[k];
+        if (!p.is_list()) {
+          const Token& v = value();
+          if (vertex && roles.coordinate[k] >= 0 && !parse_double(v, xyz[roles.coordinate[k]]))
+            throw ply_record_error(
+                file, in.line_number, e, i,
+                "coordinate '" + p.name + "' should be a number, it is '" + printable(v.str()) + "'");
+          continue;
+        }
+        const bool indices = face && k == roles.index_list;
+        const long long n = integer(p, "the count");
+        if (n < 0)
+          throw ply_record_error(
+              file, in.line_number, e, i,
+              "its list '" + printable(p.name) + "' has a negative count (" + std::to_string(n) + ")");
+        for (long long j = 0; j < n; ++j) {
+          if (!indices) {
+            value();
+            continue;
+          }
+          const long long index = integer(p, "an index");
+          polygons.push_back(static_cast<std::size_t>(index));
+        }
+        if (indices) polygons.end_polygon();
       }
-      for (const Ply_binary_property& q : properties.back())
-        if (q.name == p.name) return false;
-      properties.back().push_back(p);
-    } else if (t[0] != "comment" && t[0] != "obj_info") {
-      return false;
+      if (vertex) points.emplace_back(xyz[0], xyz[1], xyz[2]);
+      if (next != t.size())
+        throw ply_record_error(file, in.line_number, e, i,
+                               "the line holds more values than the header's " + std::to_string(e.properties.size()) +
+                                   " properties of '" + printable(e.name) + "'");
     }
   }
-  if (elements.size() != 2 || elements[0] != "vertex" || elements[1] != "face") return false;
-  // The vertex: its record size and where x, y, z are.
-  int record = 0, offset[3] = {-1, -1, -1}, bytes[3] = {0, 0, 0};
-  for (const Ply_binary_property& p : properties[0]) {
-    if (p.index_bytes != 0) return false;
-    for (int c = 0; c < 3; ++c)
-      if (p.name == std::string(1, char('x' + c))) {
-        if (p.kind != 'f') return false;
-        offset[c] = record;
-        bytes[c] = p.bytes;
-      }
-    record += p.bytes;
-  }
-  if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0) return false;
-  // The face: scalars before and after one list of indices.
-  int before = 0, after = 0;
-  const Ply_binary_property* list = nullptr;
-  for (const Ply_binary_property& p : properties[1]) {
-    if (p.index_bytes != 0) {
-      if (list != nullptr || (p.name != "vertex_indices" && p.name != "vertex_index")) return false;
-      list = &p;
-    } else {
-      (list == nullptr ? before : after) += p.bytes;
-    }
-  }
-  if (list == nullptr) return false;
-  // The data starts after the header's last line, which `header` read through its buffer.
-  const long data_start = header.consumed();
-  if (std::fseek(f.get(), data_start, SEEK_SET) != 0) return false;
-  const unsigned long long data_bytes = file_size > static_cast<unsigned long long>(data_start)
-                                            ? file_size - static_cast<unsigned long long>(data_start)
-                                            : 0;
-  if (counts[0] > data_bytes / static_cast<unsigned long long>(record) ||
-      counts[1] > data_bytes / static_cast<unsigned long long>(before + list->bytes + after))
-    return false;  // a file that ends early
-  Binary_blocks in(f.get(), data_bytes);
-  points.clear();
-  polygons.clear();
-  points.reserve(static_cast<std::size_t>(counts[0]));
-  for (unsigned long long v = 0; v < counts[0]; ++v) {
-    if (!in.want(static_cast<std::size_t>(record))) return false;
-    const unsigned char* p = in.data();
-    points.emplace_back(ply_coordinate(p + offset[0], bytes[0]), ply_coordinate(p + offset[1], bytes[1]),
-                        ply_coordinate(p + offset[2], bytes[2]));
-    in.skip(static_cast<std::size_t>(record));
-  }
-  polygons.ends.reserve(static_cast<std::size_t>(counts[1]));
-  polygons.indices.reserve(4 * static_cast<std::size_t>(counts[1]));
-  const std::size_t head = static_cast<std::size_t>(before + list->bytes);
-  for (unsigned long long i = 0; i < counts[1]; ++i) {
-    if (!in.want(head)) return false;
-    const long long k = ply_count(in.data() + before, list->bytes, list->kind);
-    // Counts no file can hold are errors here: CGAL's reader would size its list by them (a
-    // negative one throws std::length_error there, a huge one allocates that much).
-    if (k < 0)
-      throw file_error(file, 0,
-                       "PLY face " + std::to_string(i) + ": its list '" + list->name + "' has a negative count (" +
-                           std::to_string(k) + ")");
-    if (static_cast<unsigned long long>(k) > data_bytes / 4)
-      throw file_error(file, 0,
-                       "PLY face " + std::to_string(i) + ": its list '" + list->name + "' announces " +
-                           std::to_string(k) + " indices, more than the file's " + std::to_string(data_bytes) +
-                           " bytes of data can hold");
-    in.skip(head);
-    const std::size_t n = static_cast<std::size_t>(k);
-    if (!in.want(4 * n + static_cast<std::size_t>(after))) return false;
-    const unsigned char* p = in.data();
-    for (std::size_t j = 0; j < n; ++j)
-      polygons.push_back(list->index_kind == 'u' ? static_cast<std::size_t>(ply_load<std::uint32_t>(p + 4 * j))
-                                                 : static_cast<std::size_t>(ply_load<std::int32_t>(p + 4 * j)));
-    polygons.end_polygon();
-    in.skip(4 * n + static_cast<std::size_t>(after));
-  }
-  return true;
 }
 
-// `read_polygon_soup()` into a flat soup. PLY goes through CGAL's soup of vectors first.
+// A PLY file into a soup. \throws Invalid_mesh_error naming the header line or the record.
+template <typename Point>
+void read_ply(const std::string& file, unsigned long long file_size, std::vector<Point>& points,
+              Flat_polygons& polygons) {
+  const std::unique_ptr<std::FILE, File_closer> f(std::fopen(file.c_str(), "rb"));
+  if (!f) throw file_error(file, 0, "cannot open the file for reading");
+  Text_lines in(f.get());
+  char format = 0;
+  const std::vector<Ply_element> elements = read_ply_header(in, file, file_size, format);
+  Ply_roles roles;
+  const Ply_element* vertex = nullptr;
+  const Ply_element* face = nullptr;
+  for (const Ply_element& e : elements) {
+    if (e.name == "vertex") vertex = &e;
+    if (e.name == "face") face = &e;
+  }
+  if (vertex == nullptr) throw file_error(file, 0, "the PLY header has no element 'vertex'");
+  if (face == nullptr) throw file_error(file, 0, "the PLY header has no element 'face'");
+  bool seen[3] = {false, false, false};
+  for (const Ply_property& p : vertex->properties) {
+    const int c = p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z' ? p.name[0] - 'x' : -1;
+    roles.coordinate.push_back(c);
+    if (c >= 0) seen[c] = true;
+  }
+  for (int c = 0; c < 3; ++c)
+    if (!seen[c])
+      throw file_error(file, 0, std::string("the PLY element 'vertex' has no property '") + char('x' + c) + "'");
+  roles.index_list = face->properties.size();
+  for (std::size_t k = 0; k < face->properties.size(); ++k)
+    if (face->properties[k].name == "vertex_indices" || face->properties[k].name == "vertex_index")
+      roles.index_list = k;
+  if (roles.index_list == face->properties.size())
+    throw file_error(file, 0, "the PLY element 'face' has no list 'vertex_indices'");
+  points.clear();
+  polygons.clear();
+  if (format == 'a')
+    read_ply_ascii(in, file, file_size, elements, roles, points, polygons);
+  else
+    read_ply_binary(f.get(), in.consumed(), file, file_size, (format == 'l') != machine_is_little_endian(), elements,
+                    roles, points, polygons);
+}
+
+// `read_polygon_soup()` into a flat soup.
 template <typename Point>
 void read_flat_polygon_soup(const std::string& file, std::vector<Point>& points, Flat_polygons& polygons) {
   check_not_directory(file);
@@ -769,22 +842,7 @@ void read_flat_polygon_soup(const std::string& file, std::vector<Point>& points,
     throw file_error(file, 0, "unknown format '" + ext + "': qmp reads .off, .obj and .ply files");
   const unsigned long long size = checked_file_size(file);
   if (ext == "ply") {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw file_error(file, 0, "cannot open the file for reading");
-    check_ply_header(in, file);
-    ply_elements(in, file, size);
-    if (read_binary_ply(file, size, points, polygons)) return;
-    std::vector<std::vector<std::size_t>> soup;
-    read_ply(in, file, size, points, soup);
-    polygons.clear();
-    std::size_t n = 0;
-    for (const std::vector<std::size_t>& p : soup) n += p.size();
-    polygons.indices.reserve(n);
-    polygons.ends.reserve(soup.size());
-    for (const std::vector<std::size_t>& p : soup) {
-      for (const std::size_t i : p) polygons.push_back(i);
-      polygons.end_polygon();
-    }
+    read_ply(file, size, points, polygons);
     return;
   }
   const std::unique_ptr<std::FILE, File_closer> f(std::fopen(file.c_str(), "rb"));
