@@ -311,6 +311,8 @@ TEST(ReadFast, PlyHeaderAndRecordErrors) {
             ":13: PLY vertex 3: the line holds more values than the header's 3 properties of 'vertex'");
   EXPECT_EQ(error("r_index.ply", header + edited(records, "4 0 1 2 3", "4 0 1 2 3.5")),
             ":14: PLY face 0: an index of 'vertex_indices' should be an integer, it is '3.5'");
+  EXPECT_EQ(error("r_negative_index.ply", header + edited(records, "4 0 1 2 3", "4 0 1 2 -1")),
+            ":14: PLY face 0: '-1' is not a vertex index");
   EXPECT_EQ(error("r_short.ply", header + edited(records, "4 0 1 2 3", "4 0 1 2")),
             ":14: PLY face 0: the file ends in the middle of it (the header announces 1 of them); it is truncated or "
             "malformed");
@@ -341,6 +343,16 @@ TEST(ReadFast, ImpossibleListCountsAreErrors) {
   const std::string negative = temporary("count_negative.ply");
   std::ofstream(negative, std::ios::binary) << binary("int16", std::int16_t(-3));
   EXPECT_EQ(read_error(negative), negative + ": PLY face 0: its list 'vertex_indices' has a negative count (-3)");
+  // a 4-byte count and index too (a signed 4-byte value was once read as unsigned)
+  const std::string negative_int = temporary("count_negative_int.ply");
+  std::ofstream(negative_int, std::ios::binary) << binary("int", std::int32_t(-3));
+  EXPECT_EQ(read_error(negative_int),
+            negative_int + ": PLY face 0: its list 'vertex_indices' has a negative count (-3)");
+  std::string negative_index_text = binary("int16", std::int16_t(4));
+  negative_index_text.replace(negative_index_text.size() - 4, 4, std::string(4, '\xff'));  // the last index: -1
+  const std::string negative_index = temporary("index_negative.ply");
+  std::ofstream(negative_index, std::ios::binary) << negative_index_text;
+  EXPECT_EQ(read_error(negative_index), negative_index + ": PLY face 0: '-1' is not a vertex index");
   const std::string huge = temporary("count_huge.ply");
   std::ofstream(huge, std::ios::binary) << binary("uint", std::uint32_t(4000000000u));
   EXPECT_NE(read_error(huge).find(huge + ": PLY face 0: its list 'vertex_indices' announces 4000000000 indices, more "

@@ -581,14 +581,15 @@ inline double ply_real(const unsigned char* p, int bytes, bool reversed) {
 }
 
 inline long long ply_integer(const unsigned char* p, int bytes, char kind, bool reversed) {
-  switch (bytes) {
-    case 1:
-      return kind == 'u' ? ply_load<std::uint8_t>(p, reversed) : ply_load<std::int8_t>(p, reversed);
-    case 2:
-      return kind == 'u' ? ply_load<std::uint16_t>(p, reversed) : ply_load<std::int16_t>(p, reversed);
-    default:
-      return kind == 'u' ? ply_load<std::uint32_t>(p, reversed) : ply_load<std::int32_t>(p, reversed);
+  // each branch its own conversion: `kind == 'u' ? uint32 : int32` would be unsigned, -1 read as 2^32 - 1
+  if (kind == 'u') {
+    if (bytes == 1) return ply_load<std::uint8_t>(p, reversed);
+    if (bytes == 2) return ply_load<std::uint16_t>(p, reversed);
+    return ply_load<std::uint32_t>(p, reversed);
   }
+  if (bytes == 1) return ply_load<std::int8_t>(p, reversed);
+  if (bytes == 2) return ply_load<std::int16_t>(p, reversed);
+  return ply_load<std::int32_t>(p, reversed);
 }
 
 inline bool machine_is_little_endian() {
@@ -708,8 +709,12 @@ void read_ply_binary(std::FILE* f, long data_start, const std::string& file, uns
         if (!in.want(items)) throw ply_record_error(file, 0, e, i, ply_ends_early(e));
         if (indices) {
           const unsigned char* q = in.data();
-          for (long long j = 0; j < n; ++j, q += p.item_bytes)
-            polygons.push_back(static_cast<std::size_t>(ply_integer(q, p.item_bytes, p.item_kind, reversed)));
+          for (long long j = 0; j < n; ++j, q += p.item_bytes) {
+            const long long index = ply_integer(q, p.item_bytes, p.item_kind, reversed);
+            if (index < 0)
+              throw ply_record_error(file, 0, e, i, "'" + std::to_string(index) + "' is not a vertex index");
+            polygons.push_back(static_cast<std::size_t>(index));
+          }
           polygons.end_polygon();
         }
         in.skip(items);
@@ -778,6 +783,8 @@ void read_ply_ascii(Text_lines& in, const std::string& file, unsigned long long 
             continue;
           }
           const long long index = integer(p, "an index");
+          if (index < 0)
+            throw ply_record_error(file, in.line_number, e, i, "'" + std::to_string(index) + "' is not a vertex index");
           polygons.push_back(static_cast<std::size_t>(index));
         }
         if (indices) polygons.end_polygon();
