@@ -35,6 +35,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace qmp {
@@ -493,6 +494,8 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
   if (!in.next() || (split_tokens(in.begin(), in.end(), t), t.empty()) || t[0] != "ply")
     throw file_error(file, 1, "not a PLY file: its first line should be 'ply'");
   std::vector<Ply_element> elements;
+  // the names met so far (sets: a header may hold as many lines as the file has bytes to spare)
+  std::unordered_set<std::string> element_names, property_names;
   format = 0;
   for (;;) {
     if (!in.next()) throw file_error(file, in.line_number, "the PLY header has no 'end_header'");
@@ -515,8 +518,9 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
       if (t.size() < 3 || !parse_index(t[2], count) || count < 0)
         throw file_error(file, line, "PLY element without a count: '" + printable(in.line(), 80) + "'");
       const std::string name = t[1].str();
-      for (const Ply_element& e : elements)
-        if (e.name == name) throw file_error(file, line, "PLY header: a second element '" + printable(name) + "'");
+      if (!element_names.insert(name).second)
+        throw file_error(file, line, "PLY header: a second element '" + printable(name) + "'");
+      property_names.clear();
       if (static_cast<unsigned long long>(count) > file_size)
         throw file_error(file, line,
                          "PLY element '" + printable(name) + "' announces " + std::to_string(count) +
@@ -540,11 +544,10 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
         throw file_error(file, line, "PLY header: unknown type '" + printable(p.type) + "'");
       }
       Ply_element& e = elements.back();
-      for (const Ply_property& q : e.properties)
-        if (q.name == p.name)
-          throw file_error(
-              file, line,
-              "PLY header: a second property '" + printable(p.name) + "' in element '" + printable(e.name) + "'");
+      if (!property_names.insert(p.name).second)
+        throw file_error(
+            file, line,
+            "PLY header: a second property '" + printable(p.name) + "' in element '" + printable(e.name) + "'");
       if (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z") && (list || p.kind != 'f'))
         throw file_error(file, line,
                          "PLY header: vertex coordinate '" + p.name + "' of type '" + printable(p.type) +
