@@ -1,6 +1,6 @@
 // libFuzzer target: bytes to the OFF, OBJ and PLY readers, and every accepted mesh through every
 // method and the checker (see fuzz_partition.h). Any failure aborts, so libFuzzer keeps the input.
-//   build-fuzz/bin/qmp_fuzz_readers -timeout=10 -rss_limit_mb=4096 CORPUS_DIR
+//   build-fuzz/bin/qmp_fuzz_readers -timeout=10 -rss_limit_mb=4096 -dict=test/fuzz/readers.dict CORPUS_DIR
 #include "fuzz_partition.h"
 
 #include <cstdio>
