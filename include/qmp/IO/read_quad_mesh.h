@@ -246,7 +246,7 @@ inline bool parse_index(const Token& t, long long& value) {
 // The counts of an OFF header against the size of the file, before anything is allocated: more
 // vertices or faces than the file has bytes is an error of the header's line, not an allocation of
 // that size. (A file that is merely truncated passes, and gets the more precise error where it
-// ends; `off_reserve` keeps its allocation within what the file can hold.)
+// ends; `bounded_reserve` keeps its allocation within what the file can hold.)
 inline void check_off_counts(const std::string& file, std::size_t line, long long nv, long long nf,
                              unsigned long long file_size) {
   if (static_cast<unsigned long long>(nv) <= file_size && static_cast<unsigned long long>(nf) <= file_size) return;
@@ -257,7 +257,7 @@ inline void check_off_counts(const std::string& file, std::size_t line, long lon
 }
 
 // What to reserve for `count` items of at least `bytes` bytes each in a file of `file_size` bytes.
-inline std::size_t off_reserve(long long count, unsigned long long bytes, unsigned long long file_size) {
+inline std::size_t bounded_reserve(long long count, unsigned long long bytes, unsigned long long file_size) {
   return static_cast<std::size_t>(
       std::min<unsigned long long>(static_cast<unsigned long long>(count), file_size / bytes + 1));
 }
@@ -291,9 +291,9 @@ void read_off(Text_lines& in, const std::string& file, unsigned long long file_s
   check_off_counts(file, line_number, nv, nf, file_size);
   points.clear();
   polygons.clear();
-  points.reserve(off_reserve(nv, 5, file_size));  // "0 0 0"
-  polygons.ends.reserve(off_reserve(nf, 1, file_size));
-  polygons.indices.reserve(4 * off_reserve(nf, 8, file_size));  // "4 0 1 2 3"
+  points.reserve(bounded_reserve(nv, 5, file_size));  // "0 0 0"
+  polygons.ends.reserve(bounded_reserve(nf, 1, file_size));
+  polygons.indices.reserve(4 * bounded_reserve(nf, 8, file_size));  // "4 0 1 2 3"
   for (long long i = 0; i < nv; ++i) {
     if (!in.next_with_tokens()) {
       std::ostringstream out;
@@ -447,7 +447,6 @@ struct File_closer {
 // The result is what `CGAL::IO::read_PLY()` gives for a file both read (tests compare the two).
 struct Ply_property {
   std::string name;
-  std::string type;    // as the header writes it (for messages)
   int bytes = 0;       // of the scalar, or of the list's count
   char kind = 0;       // 'i' signed, 'u' unsigned, 'f' float
   int item_bytes = 0;  // a list: of each item (0: a scalar)
@@ -532,7 +531,7 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
       const bool list = t.size() > 1 && t[1] == "list";
       if (t.size() < (list ? 5u : 3u))
         throw file_error(file, line, "PLY header: an incomplete property: '" + printable(in.line(), 80) + "'");
-      p.type = t[1].str();
+      const std::string type = t[1].str();  // "list" for a list
       p.name = t[list ? 4 : 2].str();
       if (list) {
         if (!ply_type(t[2].str(), p.bytes, p.kind) || p.kind == 'f')
@@ -540,8 +539,8 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
                            "PLY header: list count type '" + printable(t[2].str()) + "' is not an integer type");
         if (!ply_type(t[3].str(), p.item_bytes, p.item_kind))
           throw file_error(file, line, "PLY header: unknown type '" + printable(t[3].str()) + "'");
-      } else if (!ply_type(p.type, p.bytes, p.kind)) {
-        throw file_error(file, line, "PLY header: unknown type '" + printable(p.type) + "'");
+      } else if (!ply_type(type, p.bytes, p.kind)) {
+        throw file_error(file, line, "PLY header: unknown type '" + printable(type) + "'");
       }
       Ply_element& e = elements.back();
       if (!property_names.insert(p.name).second)
@@ -550,7 +549,7 @@ inline std::vector<Ply_element> read_ply_header(Text_lines& in, const std::strin
             "PLY header: a second property '" + printable(p.name) + "' in element '" + printable(e.name) + "'");
       if (e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z") && (list || p.kind != 'f'))
         throw file_error(file, line,
-                         "PLY header: vertex coordinate '" + p.name + "' of type '" + printable(p.type) +
+                         "PLY header: vertex coordinate '" + p.name + "' of type '" + printable(type) +
                              "'; qmp reads float and double");
       if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index") && (!list || p.item_kind == 'f'))
         throw file_error(file, line,
@@ -640,6 +639,12 @@ inline Invalid_mesh_error ply_record_error(const std::string& file, std::size_t 
   return file_error(file, line, "PLY " + printable(e.name) + " " + std::to_string(i) + ": " + what);
 }
 
+inline std::string ply_negative_count(const Ply_property& p, long long n) {
+  return "its list '" + printable(p.name) + "' has a negative count (" + std::to_string(n) + ")";
+}
+
+inline std::string ply_not_an_index(long long index) { return "'" + std::to_string(index) + "' is not a vertex index"; }
+
 inline std::string ply_ends_early(const Ply_element& e) {
   return "the file ends in the middle of it (the header announces " + std::to_string(e.count) +
          " of them); it is truncated or malformed";
@@ -663,12 +668,10 @@ void read_ply_binary(std::FILE* f, long data_start, const std::string& file, uns
       has_list = has_list || p.is_list();
     }
     if (!has_list && fixed == 0) continue;  // records of no bytes
-    if (vertex)
-      points.reserve(static_cast<std::size_t>(
-          std::min<unsigned long long>(e.count, data_bytes / std::max<std::size_t>(fixed, 1))));
+    const std::size_t most =
+        bounded_reserve(static_cast<long long>(e.count), std::max<std::size_t>(fixed, 1), data_bytes);
+    if (vertex) points.reserve(most);
     if (face) {
-      const std::size_t most =
-          static_cast<std::size_t>(std::min<unsigned long long>(e.count, data_bytes / std::max<std::size_t>(fixed, 1)));
       polygons.ends.reserve(most);
       polygons.indices.reserve(4 * most);
     }
@@ -699,9 +702,7 @@ void read_ply_binary(std::FILE* f, long data_start, const std::string& file, uns
         const bool indices = face && k == roles.index_list;
         const long long n = ply_integer(in.data(), p.bytes, p.kind, reversed);
         // Counts no file can hold are errors before anything is sized by them
-        if (n < 0)
-          throw ply_record_error(
-              file, 0, e, i, "its list '" + printable(p.name) + "' has a negative count (" + std::to_string(n) + ")");
+        if (n < 0) throw ply_record_error(file, 0, e, i, ply_negative_count(p, n));
         if (static_cast<unsigned long long>(n) > data_bytes / static_cast<unsigned long long>(p.item_bytes))
           throw ply_record_error(file, 0, e, i,
                                  "its list '" + printable(p.name) + "' announces " + std::to_string(n) +
@@ -714,8 +715,7 @@ void read_ply_binary(std::FILE* f, long data_start, const std::string& file, uns
           const unsigned char* q = in.data();
           for (long long j = 0; j < n; ++j, q += p.item_bytes) {
             const long long index = ply_integer(q, p.item_bytes, p.item_kind, reversed);
-            if (index < 0)
-              throw ply_record_error(file, 0, e, i, "'" + std::to_string(index) + "' is not a vertex index");
+            if (index < 0) throw ply_record_error(file, 0, e, i, ply_not_an_index(index));
             polygons.push_back(static_cast<std::size_t>(index));
           }
           polygons.end_polygon();
@@ -739,8 +739,8 @@ void read_ply_ascii(Text_lines& in, const std::string& file, unsigned long long 
   for (const Ply_element& e : elements) {
     const bool vertex = e.name == "vertex", face = e.name == "face";
     // every value takes at least two bytes ("0 ")
-    const std::size_t most = static_cast<std::size_t>(
-        std::min<unsigned long long>(e.count, file_size / (2 * std::max<std::size_t>(e.properties.size(), 1)) + 1));
+    const std::size_t most =
+        bounded_reserve(static_cast<long long>(e.count), 2 * std::max<std::size_t>(e.properties.size(), 1), file_size);
     if (vertex) points.reserve(most);
     if (face) {
       polygons.ends.reserve(most);
@@ -776,18 +776,14 @@ void read_ply_ascii(Text_lines& in, const std::string& file, unsigned long long 
         }
         const bool indices = face && k == roles.index_list;
         const long long n = integer(p, "the count");
-        if (n < 0)
-          throw ply_record_error(
-              file, in.line_number, e, i,
-              "its list '" + printable(p.name) + "' has a negative count (" + std::to_string(n) + ")");
+        if (n < 0) throw ply_record_error(file, in.line_number, e, i, ply_negative_count(p, n));
         for (long long j = 0; j < n; ++j) {
           if (!indices) {
             value();
             continue;
           }
           const long long index = integer(p, "an index");
-          if (index < 0)
-            throw ply_record_error(file, in.line_number, e, i, "'" + std::to_string(index) + "' is not a vertex index");
+          if (index < 0) throw ply_record_error(file, in.line_number, e, i, ply_not_an_index(index));
           polygons.push_back(static_cast<std::size_t>(index));
         }
         if (indices) polygons.end_polygon();
