@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh/IO/PLY.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -78,9 +79,12 @@ std::string read_error(const std::string& file) {
   return "(accepted)";
 }
 
+// `value`'s bytes appended to `s`; `reversed`: in the other byte order (big-endian here)
 template <typename T>
-void put(std::string& s, T value) {
-  s.append(reinterpret_cast<const char*>(&value), sizeof value);
+void put(std::string& s, T value, bool reversed = false) {
+  std::string bytes(reinterpret_cast<const char*>(&value), sizeof value);
+  if (reversed) std::reverse(bytes.begin(), bytes.end());
+  s += bytes;
 }
 
 }  // namespace
@@ -196,11 +200,7 @@ TEST(ReadFast, EveryPlyLayoutIsReadAsCgalReadsIt) {
 
   // `reversed`: big-endian; `index_bytes`: 1, 2 or 4
   auto binary = [&m](bool reversed, int index_bytes) {
-    auto add = [reversed](std::string& s, auto value) {
-      std::string bytes(reinterpret_cast<const char*>(&value), sizeof value);
-      if (reversed) std::reverse(bytes.begin(), bytes.end());
-      s += bytes;
-    };
+    auto add = [reversed](std::string& s, auto value) { put(s, value, reversed); };
     const char* index_type = index_bytes == 1 ? "uchar" : index_bytes == 2 ? "ushort" : "int";
     std::string text = std::string("ply\nformat ") + (reversed ? "binary_big_endian" : "binary_little_endian") +
                        " 1.0\nelement material 2\nproperty list uchar int ids\nproperty float shininess\n"
