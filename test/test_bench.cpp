@@ -137,6 +137,9 @@ TEST(Bench, WritesAViewerPagePerMeshAndAnIndex) {
     const std::string html = slurp(d / page);
     EXPECT_NE(html.find("OrbitControls"), std::string::npos) << page;
     EXPECT_EQ(html.find("<script src"), std::string::npos) << page;
+    // the feature edges, for the layer of those off each method's paths (the bracket has some)
+    if (m["mesh"].get<std::string>().find("bracket") != std::string::npos)
+      EXPECT_NE(html.find("\"feature_edges\":320"), std::string::npos) << page;
   }
   fs::remove(d / "index.html");
   ASSERT_EQ(run_bench("--from-json " + (bench_dir() / "pages.json").string() + " --html-dir " + d.string()).status, 0);

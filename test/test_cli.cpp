@@ -10,9 +10,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <utility>
 
 using namespace qmp_test;
 
@@ -116,6 +119,26 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   EXPECT_GE(report["path_flipping"]["candidates_evaluated"].get<int>(),
             report["path_flipping"]["iterations"].get<int>());
   EXPECT_TRUE(report["feature_coverage"].contains("weight"));
+  // the feature edges the coverage counts, by their vertices: as many as it counts, each once, and
+  // as many of them on the paths as it says are covered
+  const nlohmann::json& feature = report["feature_coverage"]["edges"];
+  ASSERT_EQ(feature.size(), report["feature_coverage"]["feature_edges"].get<std::size_t>());
+  ASSERT_GT(feature.size(), 0u);
+  std::set<std::pair<int, int>> listed, on_paths;
+  for (const auto& e : feature) {
+    ASSERT_EQ(e.size(), 2u);
+    EXPECT_NE(e[0], e[1]);
+    const int a = e[0], b = e[1];
+    EXPECT_TRUE(listed.emplace(std::min(a, b), std::max(a, b)).second) << e.dump();
+  }
+  for (const auto& p : report["paths"])
+    for (std::size_t k = 1; k < p["vertices"].size(); ++k) {
+      const int a = p["vertices"][k - 1], b = p["vertices"][k];
+      on_paths.emplace(std::min(a, b), std::max(a, b));
+    }
+  std::size_t covered = 0;
+  for (const auto& e : listed) covered += on_paths.count(e);
+  EXPECT_EQ(covered, report["feature_coverage"]["covered_edges"].get<std::size_t>());
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method pf --search sideways").status, 2);
   EXPECT_EQ(run_qmp("partition " + off.string() + " --alpha x").status, 2);
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method sc --search random --seed 3 --quiet").status, 0);

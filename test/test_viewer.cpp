@@ -7,11 +7,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include <unistd.h>
 
@@ -93,6 +96,58 @@ TEST(Viewer, SwitchesBetweenStages) {
   EXPECT_EQ(grey.status.value("stage", ""), "sc");
   EXPECT_EQ(grey.status.value("patches", 0u), runs["sc"]["patches"].get<std::size_t>());
   EXPECT_EQ(grey.status.value("patch_colours_seen", -1), 0) << grey.status.dump();
+}
+
+// The feature edges (theta > rho) that no path of the stage shown holds: as many as the report's
+// feature edges off that stage's paths, and drawn (in their colour) only when their layer is on.
+TEST(Viewer, ShowsTheFeatureEdgesOffThePaths) {
+  const auto d = scratch();
+  const auto off = d / "bracket.off", report = d / "stages.json", page = d / "stages.html";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --stages --report " + report.string()), 0) << slurp(d / "qmp.err");
+  ASSERT_EQ(run_qmp("view " + off.string() + " " + report.string() + " -o " + page.string()), 0)
+      << slurp(d / "qmp.err");
+  const Json j = Json::parse(slurp(report));
+  std::set<std::pair<int, int>> feature;
+  for (const Json& e : j["feature_coverage"]["edges"]) {
+    const int a = e[0], b = e[1];
+    feature.emplace(std::min(a, b), std::max(a, b));
+  }
+  auto off_paths = [&feature](const Json& paths) {
+    std::set<std::pair<int, int>> rest = feature;
+    for (const Json& p : paths)
+      for (std::size_t k = 1; k < p["vertices"].size(); ++k) {
+        const int a = p["vertices"][k - 1], b = p["vertices"][k];
+        rest.erase({std::min(a, b), std::max(a, b)});
+      }
+    return static_cast<long>(rest.size());
+  };
+  long mcg_off = -1;
+  for (const Json& s : j["stages"])
+    if (s["name"] == "mcg") mcg_off = off_paths(s["paths"]);
+  ASSERT_GT(mcg_off, 0);  // the motorcycle graph misses features of the bracket
+  EXPECT_EQ(off_paths(j["paths"]),
+            j["feature_coverage"]["feature_edges"].get<long>() - j["feature_coverage"]["covered_edges"].get<long>());
+
+  const Page_run shown = open_page(page, "selftest&stage=mcg&layers=surface,uncovered");
+  SKIP_WITHOUT_CHROMIUM(shown);
+  ASSERT_TRUE(shown.status.is_object());
+  EXPECT_EQ(shown.status.value("status", ""), "ok") << shown.status.dump();
+  EXPECT_EQ(shown.status.value("feature_edges", -1L), static_cast<long>(feature.size()));
+  EXPECT_EQ(shown.status.value("uncovered_edges", -1L), mcg_off);
+  EXPECT_GT(shown.status.value("uncovered_pixels", 0L), 0) << shown.status.dump();
+  const Page_run hidden = open_page(page, "selftest&stage=mcg&layers=surface");
+  ASSERT_TRUE(hidden.status.is_object());
+  EXPECT_EQ(hidden.status.value("uncovered_pixels", -1L), 0) << hidden.status.dump();
+
+  // a feature edge that is not an edge of the mesh (a vertex paired with itself)
+  Json bad = j;
+  bad["feature_coverage"]["edges"][0] = Json::array({0, 0});
+  std::ofstream(d / "bad.json") << bad.dump();
+  EXPECT_EQ(run_qmp("view " + off.string() + " " + (d / "bad.json").string() + " -o " + (d / "bad.html").string()), 1);
+  EXPECT_NE(slurp(d / "qmp.err").find("feature edge 0: 0-0 is not an edge of the mesh"), std::string::npos)
+      << slurp(d / "qmp.err");
+  EXPECT_FALSE(std::filesystem::exists(d / "bad.html"));
 }
 
 // A report that does not belong to the mesh: a clear message, exit status 1, no page.

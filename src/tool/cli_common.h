@@ -20,6 +20,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace qmp_cli {
@@ -168,6 +169,7 @@ struct Partition_outcome {
   std::vector<Stage_result> stages;
   qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
+  std::vector<std::pair<int, int>> feature_edges;                   // the edges the coverage counts, by their vertices
   std::vector<qmp::internal::Feature_curve_record> feature_curves;  // for fc
   std::vector<std::size_t> extraordinary_vertices;                  // vertex indices
   bool has_removal = false;

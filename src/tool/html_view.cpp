@@ -157,9 +157,42 @@ double polyline_length(const Mesh_arrays& a, const std::vector<std::uint32_t>& v
   return length;
 }
 
+using Vertex_pair = std::pair<std::uint32_t, std::uint32_t>;  // an edge, the smaller vertex first
+
+// The report's `feature_coverage.edges` (the feature edges, theta > rho), each checked to be an
+// edge of the mesh; none if the report has no such list.
+std::vector<Vertex_pair> feature_edges(const Mesh_arrays& a, const Json& report) {
+  std::vector<Vertex_pair> out;
+  auto coverage = report.find("feature_coverage");
+  if (coverage == report.end() || !coverage->is_object() || !coverage->contains("edges")) return out;
+  const Json& edges = (*coverage)["edges"];
+  if (!edges.is_array()) throw Invalid_report_error("the report's 'feature_coverage.edges' is not an array");
+  std::vector<Vertex_pair> mesh_edges;
+  mesh_edges.reserve(a.quads.size());
+  for (std::size_t f = 0; f < a.quads.size(); f += 4)
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::uint32_t u = a.quads[f + k], v = a.quads[f + (k + 1) % 4];
+      mesh_edges.emplace_back(std::min(u, v), std::max(u, v));
+    }
+  std::sort(mesh_edges.begin(), mesh_edges.end());
+  out.reserve(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const std::string w = "the report's feature edge " + std::to_string(i);
+    if (!edges[i].is_array() || edges[i].size() != 2) throw Invalid_report_error(w + " is not a pair of vertices");
+    const std::vector<std::uint32_t> vs = vertex_list(edges[i], a.valence.size(), w);
+    const Vertex_pair e(std::min(vs[0], vs[1]), std::max(vs[0], vs[1]));
+    if (!std::binary_search(mesh_edges.begin(), mesh_edges.end(), e))
+      throw Invalid_report_error(w + ": " + std::to_string(vs[0]) + "-" + std::to_string(vs[1]) +
+                                 " is not an edge of the mesh");
+    out.push_back(e);
+  }
+  return out;
+}
+
 // The geometry of one stage: patches, paths, T-junctions (regular interior vertices with exactly
-// three path edges, as the report's `t_junctions`).
-Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_patch, const std::string& where) {
+// three path edges, as the report's `t_junctions`), and the feature edges off its paths.
+Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_patch,
+                    const std::vector<Vertex_pair>& feature, const std::string& where) {
   const std::size_t n_faces = a.quads.size() / 4, n_vertices = a.valence.size();
   if (!face_patch.is_array() || face_patch.size() != n_faces)
     throw Invalid_report_error(where + ": 'face_patch' must hold one patch per face (" + std::to_string(n_faces) + ")");
@@ -175,7 +208,7 @@ Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_pa
   if (!paths.is_array()) throw Invalid_report_error(where + ": 'paths' is not an array");
   Json meta = Json::array();
   std::vector<std::uint32_t> all, offsets{0};
-  std::set<std::pair<std::uint32_t, std::uint32_t>> path_edges;
+  std::set<Vertex_pair> path_edges;
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const std::string w = where + ": path " + std::to_string(i);
     const Json& p = paths[i];
@@ -202,13 +235,17 @@ Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_pa
     if (offsets[i + 1] > offsets[i]) seeds.push_back(all[offsets[i]]);
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  std::vector<std::uint32_t> uncovered;  // vertex pairs
+  for (const Vertex_pair& e : feature)
+    if (!path_edges.count(e)) uncovered.insert(uncovered.end(), {e.first, e.second});
   return {{"patches", patches},
           {"face_patch", uint_array(patch)},
           {"paths", std::move(meta)},
           {"path_vertices", uint_array(all)},
           {"path_offsets", uint_array(offsets)},
           {"seeds", uint_array(seeds)},
-          {"t_junctions", uint_array(t_junctions)}};
+          {"t_junctions", uint_array(t_junctions)},
+          {"uncovered_edges", uint_array(uncovered)}};
 }
 
 Json mesh_json(const Mesh_arrays& a) {
@@ -240,6 +277,8 @@ Json feature_curves_json(const Mesh_arrays& a, const Json& report) {
 
 // Stages with their numbers, and a geometry index where the report gives one (see the header).
 void add_stages(Json& data, const Mesh_arrays& a, const Json& report) {
+  const std::vector<Vertex_pair> feature = feature_edges(a, report);
+  data["feature_edges"] = feature.size();
   Json stages = Json::array(), geometries = Json::array();
   const Json empty = Json::array();
   const Json& listed = report.contains("stages") && report["stages"].is_array() ? report["stages"] : empty;
@@ -260,10 +299,10 @@ void add_stages(Json& data, const Mesh_arrays& a, const Json& report) {
                   {"geometry", -1}};
     if (s.contains("paths") && s.contains("face_patch")) {
       entry["geometry"] = geometries.size();
-      geometries.push_back(stage_geometry(a, s["paths"], s["face_patch"], "stage " + name));
+      geometries.push_back(stage_geometry(a, s["paths"], s["face_patch"], feature, "stage " + name));
     } else if (i + 1 == listed.size() && top_level) {
       entry["geometry"] = geometries.size();
-      geometries.push_back(stage_geometry(a, report["paths"], report["face_patch"], "the report"));
+      geometries.push_back(stage_geometry(a, report["paths"], report["face_patch"], feature, "the report"));
     }
     stages.push_back(std::move(entry));
   }
@@ -278,7 +317,7 @@ void add_stages(Json& data, const Mesh_arrays& a, const Json& report) {
                                                : Json()},
                       {"ms", Json()},
                       {"geometry", 0}});
-    geometries.push_back(stage_geometry(a, report["paths"], report["face_patch"], "the report"));
+    geometries.push_back(stage_geometry(a, report["paths"], report["face_patch"], feature, "the report"));
   }
   data["stages"] = std::move(stages);
   data["geometries"] = std::move(geometries);
@@ -371,6 +410,7 @@ nlohmann::ordered_json view_report(const std::string& input, const std::string& 
   Json curves = Json::array();
   for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
   report["feature_curves"] = std::move(curves);
+  report["feature_coverage"] = {{"weight", r.coverage.covered}, {"edges", r.feature_edges}};
   report["face_patch"] = r.face_patch;
   return report;
 }

@@ -154,7 +154,8 @@ Json report_json(const std::string& input, const Partition_options& options, con
   report["cost"] = r.cost;
   report["feature_coverage"] = {{"weight", r.coverage.covered},
                                 {"feature_edges", r.coverage.feature_edges},
-                                {"covered_edges", r.coverage.covered_edges}};
+                                {"covered_edges", r.coverage.covered_edges},
+                                {"edges", r.feature_edges}};
   Json stages = Json::array();
   for (const Stage_result& st : r.stages) {
     Json stage = {{"name", st.name},
