@@ -2,7 +2,9 @@
 # Makes the figures of doc/figures/ from screenshots of the tool's HTML viewer (doc/viewer.md):
 #   <mesh>_stages.png     the stages side by side, as the paper's Fig. 9: mcg, sc, pf, fc, fc + removal
 #   <mesh>_deviation.png  the B-spline surfaces of `qmp fit` coloured by their deviation from the mesh
-# Usage: doc/figures/make_figures.sh [BUILD_DIR]   (default: build; run from anywhere)
+#   <mesh>_coverage.png   partitions with several feature settings, the feature edges they miss in purple
+# Usage: doc/figures/make_figures.sh [BUILD_DIR [FIGURE...]]   (default: build, every figure; run
+# from anywhere). FIGURE is a file name without .png (rockerarm_stages, casting_coverage, ...).
 # Needs the built tool, the shared meshes (../shared/meshes beside the repository), headless
 # Chromium, ImageMagick and jq (Debian: chromium imagemagick jq).
 set -euo pipefail
@@ -15,6 +17,15 @@ out=$root/doc/figures
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 font=$(fc-match -f '%{file}' 'DejaVu Sans' 2>/dev/null || true)
+shift || true
+wanted=("$@")
+# wants FIGURE: whether FIGURE is to be made (all of them when none is named)
+wants() {
+  [ ${#wanted[@]} -eq 0 ] && return 0
+  local w
+  for w in "${wanted[@]}"; do [ "$w" = "$1" ] && return 0; done
+  return 1
+}
 
 # shot URL PNG WIDTH,HEIGHT: a headless Chromium screenshot of a page of the viewer.
 shot() {
@@ -60,6 +71,31 @@ stages() {
   echo "wrote $out/${name}_stages.png ($(stat -c %s "$out/${name}_stages.png") bytes)"
 }
 
+# coverage NAME MESH VIEW LABEL OPTIONS [LABEL OPTIONS ...]: one partition per setting (the
+# tool's default partition with OPTIONS added), side by side on the grey surface: the paths by
+# cost, the feature edges off the paths in purple.
+coverage() {
+  local name=$1 mesh=$2 view=$3 k=0
+  shift 3
+  local tiles=()
+  while [ $# -ge 2 ]; do
+    local setting=$1 options=$2
+    shift 2
+    k=$((k + 1))
+    # shellcheck disable=SC2086  # OPTIONS is a list of options
+    "$qmp" partition "$mesh" $options --report "$tmp/$name-$k.json" --html "$tmp/$name-$k.html" --quiet
+    shot "$tmp/$name-$k.html#figure&view=$view&layers=surface,paths,uncovered" "$tmp/$name-$k.png" 700,700
+    local label
+    label=$(jq -r --arg s "$setting" '"\($s)\n\(.patches) patches, coverage \(.feature_coverage.weight * 1000 | round / 1000)"' \
+      "$tmp/$name-$k.json")
+    convert "$tmp/$name-$k.png" -trim +repage -resize 330x330 -gravity center -background white -extent 340x340 \
+      -gravity south -splice 0x42 ${font:+-font "$font"} -pointsize 13 -annotate +0+5 "$label" "$tmp/$name-$k-tile.png"
+    tiles+=("$tmp/$name-$k-tile.png")
+  done
+  convert "${tiles[@]}" +append -colors 256 -strip "PNG8:$out/${name}_coverage.png"
+  echo "wrote $out/${name}_coverage.png ($(stat -c %s "$out/${name}_coverage.png") bytes)"
+}
+
 # deviation NAME MESH VIEW [fit options]: the page of `qmp fit --html`, its panel with the legend.
 deviation() {
   local name=$1 mesh=$2 view=$3
@@ -70,7 +106,13 @@ deviation() {
   echo "wrote $out/${name}_deviation.png ($(stat -c %s "$out/${name}_deviation.png") bytes)"
 }
 
-stages rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6
-stages fandisk "$meshes/paper/fandisk.off" -1,0.6,1.4
-stages bunny "$meshes/organic/bunny.obj" 0.3,0.25,1 --epsilon 0.2
-deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 --method fc --samples-per-quad 4
+settings=("default" "" "no smoothness" "--no-smoothness"
+          "length 0.05, no tagging, no smoothness" "--feature-length 0.05 --no-tagging --no-smoothness"
+          "tau 15" "--tau 15")
+if wants rockerarm_stages; then stages rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6; fi
+if wants fandisk_stages; then stages fandisk "$meshes/paper/fandisk.off" -1,0.6,1.4; fi
+if wants bunny_stages; then stages bunny "$meshes/organic/bunny.obj" 0.3,0.25,1 --epsilon 0.2; fi
+if wants rockerarm_deviation; then deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 --method fc --samples-per-quad 4; fi
+if wants casting_coverage; then coverage casting "$meshes/cad/casting.obj" 0.2,1,0.9 "${settings[@]}"; fi
+if wants rockerarm_coverage; then coverage rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 "${settings[@]}"; fi
+if wants drillhole_coverage; then coverage drillhole "$meshes/paper/drillhole.off" 1,0.8,1.6 "${settings[@]}"; fi
