@@ -167,7 +167,8 @@ std::vector<Vertex_pair> feature_edges(const Mesh_arrays& a, const Json& report)
   if (coverage == report.end() || !coverage->is_object() || !coverage->contains("edges")) return out;
   const Json& edges = (*coverage)["edges"];
   if (!edges.is_array()) throw Invalid_report_error("the report's 'feature_coverage.edges' is not an array");
-  std::vector<Vertex_pair> mesh_edges;
+  if (edges.empty()) return out;
+  std::vector<Vertex_pair> mesh_edges;  // sorted, to check each listed edge by a binary search
   mesh_edges.reserve(a.quads.size());
   for (std::size_t f = 0; f < a.quads.size(); f += 4)
     for (std::size_t k = 0; k < 4; ++k) {
