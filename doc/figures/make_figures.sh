@@ -39,6 +39,21 @@ shot() {
   [ -s "$2" ] || { echo "make_figures: no screenshot of $1" >&2; exit 1; }
 }
 
+# tile PNG LABEL LABEL_HEIGHT OUT: the screenshot trimmed to a 340 x 340 tile, LABEL under it in a
+# band LABEL_HEIGHT pixels high (26 for one line, 42 for two).
+tile() {
+  convert "$1" -trim +repage -resize 330x330 -gravity center -background white -extent 340x340 \
+    -gravity south -splice "0x$3" ${font:+-font "$font"} -pointsize 13 -annotate +0+5 "$2" "$4"
+}
+
+# row OUT TILE...: the tiles side by side, as a palette PNG.
+row() {
+  local out_png=$1
+  shift
+  convert "$@" +append -colors 256 -strip "PNG8:$out_png"
+  echo "wrote $out_png ($(stat -c %s "$out_png") bytes)"
+}
+
 # stages NAME MESH VIEW [partition options]: one run per method, composed into one report whose
 # stages all hold their paths (the page's stage switch), then one screenshot per stage.
 stages() {
@@ -63,12 +78,10 @@ stages() {
     label=$(jq -r --arg s $s '.stages[] | select(.name == $s) |
       "\(if .name == "removal" then "fc + removal" else .name end): \(.patches) patches, \(.t_junctions) T-junctions, G_W \(.cost | floor)"' \
       "$tmp/$name-stages.json")
-    convert "$tmp/$name-$s.png" -trim +repage -resize 330x330 -gravity center -background white -extent 340x340 \
-      -gravity south -splice 0x26 ${font:+-font "$font"} -pointsize 13 -annotate +0+5 "$label" "$tmp/$name-$s-tile.png"
+    tile "$tmp/$name-$s.png" "$label" 26 "$tmp/$name-$s-tile.png"
     tiles+=("$tmp/$name-$s-tile.png")
   done
-  convert "${tiles[@]}" +append -colors 256 -strip "PNG8:$out/${name}_stages.png"
-  echo "wrote $out/${name}_stages.png ($(stat -c %s "$out/${name}_stages.png") bytes)"
+  row "$out/${name}_stages.png" "${tiles[@]}"
 }
 
 # coverage NAME MESH VIEW LABEL OPTIONS [LABEL OPTIONS ...]: one partition per setting (the
@@ -88,12 +101,10 @@ coverage() {
     local label
     label=$(jq -r --arg s "$setting" '"\($s)\n\(.patches) patches, coverage \(.feature_coverage.weight * 1000 | round / 1000)"' \
       "$tmp/$name-$k.json")
-    convert "$tmp/$name-$k.png" -trim +repage -resize 330x330 -gravity center -background white -extent 340x340 \
-      -gravity south -splice 0x42 ${font:+-font "$font"} -pointsize 13 -annotate +0+5 "$label" "$tmp/$name-$k-tile.png"
+    tile "$tmp/$name-$k.png" "$label" 42 "$tmp/$name-$k-tile.png"
     tiles+=("$tmp/$name-$k-tile.png")
   done
-  convert "${tiles[@]}" +append -colors 256 -strip "PNG8:$out/${name}_coverage.png"
-  echo "wrote $out/${name}_coverage.png ($(stat -c %s "$out/${name}_coverage.png") bytes)"
+  row "$out/${name}_coverage.png" "${tiles[@]}"
 }
 
 # deviation NAME MESH VIEW [fit options]: the page of `qmp fit --html`, its panel with the legend.
