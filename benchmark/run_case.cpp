@@ -38,6 +38,8 @@
 #include <functional>
 #include <iomanip>
 #include <map>
+#include <utility>
+#include <vector>
 
 #include <malloc.h>
 #include <unistd.h>
@@ -318,7 +320,6 @@ struct Method_outcome {
   std::vector<int> labels;
   Json view_stage;      // with --html-dir: the method as a stage of the viewer's report (doc/report.md)
   Json feature_curves;  // with --html-dir, for fc
-  Json feature_edges;   // with --html-dir: the edges the coverage counts, by their vertices
 };
 
 // The partition `mg` holds as a stage of the viewer's report: its numbers, paths (with F(W)) and labels.
@@ -383,11 +384,6 @@ Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, 
     // the time a user waits for: without the removal variant measured on a copy
     const double variant_ms = recorder.variant() ? recorder.variant()->ms : 0.;
     out.view_stage = view_stage_json(mg, name, out.result, out.run.ms - variant_ms, out.labels, o);
-    const std::vector<char>& sharp = mg.feature_edges(o.rho);
-    const qmp::internal::Quad_topology& t = mg.topology();
-    out.feature_edges = Json::array();
-    for (int e = 0; e < t.number_of_edges(); ++e)
-      if (sharp[e]) out.feature_edges.push_back({t.target[2 * e + 1], t.target[2 * e]});
     if (fc) {
       out.feature_curves = Json::array();
       for (const qmp::internal::Feature_curve_record& c : mg.feature_curve_records())
@@ -409,7 +405,7 @@ struct Case_runs {
   bool deterministic = true;
   Json view_stages = Json::array();  // with --html-dir, in the order of the methods
   Json feature_curves = Json::array();
-  Json feature_edges;  // the same for every method
+  std::vector<std::pair<int, int>> feature_edges;  // with --html-dir: the coverage's feature edges, by their vertices
 };
 
 void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& j, Peak_rss& peak_rss,
@@ -440,7 +436,6 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
         cr.labels[mi] = std::move(m.labels);
         if (!m.view_stage.is_null()) cr.view_stages.push_back(std::move(m.view_stage));
         if (!m.feature_curves.is_null()) cr.feature_curves = std::move(m.feature_curves);
-        if (!m.feature_edges.is_null()) cr.feature_edges = std::move(m.feature_edges);
       } else if (cr.results[mi].contains("patches") && (cr.results[mi]["patches"] != m.result["patches"] ||
                                                         cr.results[mi]["t_junctions"] != m.result["t_junctions"])) {
         cr.deterministic = false;
@@ -450,6 +445,10 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
       cr.runs[mi].push_back(Method_run{});
     }
   }
+#ifdef QMP_WITH_HTML_VIEW
+  // once, after the timed runs: the same edges for every method
+  if (r == 0 && !o.html_dir.empty()) cr.feature_edges = qmp_cli::feature_edge_vertices(mg, o.rho);
+#endif
 }
 
 Json method_medians(const Json& result, const std::vector<Method_run>& runs) {
@@ -609,7 +608,7 @@ void write_view_page(const Case& c, const Mesh& mesh, const Case_runs& cr, const
   report["method"] = methods;
   report["stages"] = cr.view_stages;
   report["feature_curves"] = cr.feature_curves;
-  if (!cr.feature_edges.is_null()) report["feature_coverage"] = {{"edges", cr.feature_edges}};
+  if (!cr.feature_edges.empty()) report["feature_coverage"] = {{"edges", cr.feature_edges}};
   // the case's index first: unique (two suites may hold meshes of the same name), in the suite's order
   char number[32];
   std::snprintf(number, sizeof number, "%04zu-", c.index);

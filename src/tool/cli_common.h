@@ -177,6 +177,18 @@ struct Partition_outcome {
   Paper_table table;  // for fc
 };
 
+/// The feature edges of `mg` (theta > `rho`, as `feature_coverage()` counts them), each as its two
+/// vertex indices: the report's `feature_coverage.edges`.
+template <typename Graph>
+std::vector<std::pair<int, int>> feature_edge_vertices(const Graph& mg, double rho) {
+  const std::vector<char>& sharp = mg.feature_edges(rho);
+  const qmp::internal::Quad_topology& t = mg.topology();
+  std::vector<std::pair<int, int>> out;
+  for (int e = 0; e < t.number_of_edges(); ++e)
+    if (sharp[e]) out.emplace_back(t.target[2 * e + 1], t.target[2 * e]);
+  return out;
+}
+
 /// Reads `input`, partitions it and checks the result; calls `options.check()` first.
 /// \throws Usage_error, qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition
 /// could be made (the partition is checked before it is returned).

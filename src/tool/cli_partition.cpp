@@ -504,13 +504,7 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   mg.patch_labels(out.face_patch);
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.rho));
-  {
-    const std::vector<char>& sharp = mg.feature_edges(options.rho);  // those of the coverage, kept since
-    const qmp::internal::Quad_topology& t = mg.topology();
-    out.feature_edges.reserve(out.coverage.feature_edges);
-    for (int e = 0; e < t.number_of_edges(); ++e)
-      if (sharp[e]) out.feature_edges.emplace_back(t.target[2 * e + 1], t.target[2 * e]);
-  }
+  out.feature_edges = feature_edge_vertices(mg, options.rho);  // those the coverage just decided, kept
   out.paths = mg.tracing_state().paths;
   out.feature_curves = mg.feature_curve_records();
   for (int v = 0; v < mg.topology().number_of_vertices(); ++v)

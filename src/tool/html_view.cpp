@@ -161,28 +161,19 @@ using Vertex_pair = std::pair<std::uint32_t, std::uint32_t>;  // an edge, the sm
 
 // The report's `feature_coverage.edges` (the feature edges, theta > rho), each checked to be an
 // edge of the mesh; none if the report has no such list.
-std::vector<Vertex_pair> feature_edges(const Mesh_arrays& a, const Json& report) {
+std::vector<Vertex_pair> feature_edges(const Mesh& mesh, const Json& report) {
   std::vector<Vertex_pair> out;
   auto coverage = report.find("feature_coverage");
   if (coverage == report.end() || !coverage->is_object() || !coverage->contains("edges")) return out;
   const Json& edges = (*coverage)["edges"];
   if (!edges.is_array()) throw Invalid_report_error("the report's 'feature_coverage.edges' is not an array");
-  if (edges.empty()) return out;
-  std::vector<Vertex_pair> mesh_edges;  // sorted, to check each listed edge by a binary search
-  mesh_edges.reserve(a.quads.size());
-  for (std::size_t f = 0; f < a.quads.size(); f += 4)
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::uint32_t u = a.quads[f + k], v = a.quads[f + (k + 1) % 4];
-      mesh_edges.emplace_back(std::min(u, v), std::max(u, v));
-    }
-  std::sort(mesh_edges.begin(), mesh_edges.end());
   out.reserve(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const std::string w = "the report's feature edge " + std::to_string(i);
     if (!edges[i].is_array() || edges[i].size() != 2) throw Invalid_report_error(w + " is not a pair of vertices");
-    const std::vector<std::uint32_t> vs = vertex_list(edges[i], a.valence.size(), w);
+    const std::vector<std::uint32_t> vs = vertex_list(edges[i], mesh.number_of_vertices(), w);
     const Vertex_pair e(std::min(vs[0], vs[1]), std::max(vs[0], vs[1]));
-    if (!std::binary_search(mesh_edges.begin(), mesh_edges.end(), e))
+    if (mesh.halfedge(Mesh::Vertex_index(vs[0]), Mesh::Vertex_index(vs[1])) == Mesh::null_halfedge())
       throw Invalid_report_error(w + ": " + std::to_string(vs[0]) + "-" + std::to_string(vs[1]) +
                                  " is not an edge of the mesh");
     out.push_back(e);
@@ -277,8 +268,8 @@ Json feature_curves_json(const Mesh_arrays& a, const Json& report) {
 }
 
 // Stages with their numbers, and a geometry index where the report gives one (see the header).
-void add_stages(Json& data, const Mesh_arrays& a, const Json& report) {
-  const std::vector<Vertex_pair> feature = feature_edges(a, report);
+void add_stages(Json& data, const Mesh& mesh, const Mesh_arrays& a, const Json& report) {
+  const std::vector<Vertex_pair> feature = feature_edges(mesh, report);
   data["feature_edges"] = feature.size();
   Json stages = Json::array(), geometries = Json::array();
   const Json empty = Json::array();
@@ -356,7 +347,7 @@ void write_page(std::ostream& out, const Json& data) {
   out.write(page.data() + from, static_cast<std::streamsize>(page.size() - from));
 }
 
-Json partition_data(const Mesh_arrays& a, const Json& report) {
+Json partition_data(const Mesh& mesh, const Mesh_arrays& a, const Json& report) {
   Json data;
   const std::string file =
       report.contains("mesh") && report["mesh"].is_object() ? report["mesh"].value("file", std::string()) : "";
@@ -364,7 +355,7 @@ Json partition_data(const Mesh_arrays& a, const Json& report) {
   data["method"] = report.value("method", std::string());
   data["mesh"] = mesh_json(a);
   data["feature_curves"] = feature_curves_json(a, report);
-  add_stages(data, a, report);
+  add_stages(data, mesh, a, report);
   return data;
 }
 
@@ -373,7 +364,7 @@ Json partition_data(const Mesh_arrays& a, const Json& report) {
 void write_partition_html(std::ostream& out, const Mesh& mesh, const nlohmann::ordered_json& report) {
   if (!report.is_object()) throw Invalid_report_error("the report is not a JSON object");
   const Mesh_arrays a = mesh_arrays(mesh);
-  Json data = partition_data(a, report);
+  Json data = partition_data(mesh, a, report);
   data["kind"] = "partition";
   write_page(out, data);
 }
@@ -477,7 +468,7 @@ int run_view(const std::vector<std::string>& args) {
 void write_fit_html(std::ostream& out, const std::string& input, const std::string& method, const Partition_outcome& r,
                     const qmp::bspline::Deviation_report& d) {
   const Mesh_arrays a = mesh_arrays(r.mesh);
-  Json data = partition_data(a, view_report(input, method, r));
+  Json data = partition_data(r.mesh, a, view_report(input, method, r));
   data["kind"] = "fit";
   // Thin the lattices to about two million points: every k-th sample, the last row and column kept.
   std::size_t total = 0;
