@@ -7,9 +7,6 @@ endif()
 if(NOT QMP_BUILD_BENCHMARKS)  # the benchmark's test runs qmp_bench
   list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
 endif()
-if(NOT QMP_BUILD_BENCHMARKS)
-  list(FILTER QMP_TEST_SOURCES EXCLUDE REGEX "test_bench")
-endif()
 add_executable(qmp_tests ${QMP_TEST_SOURCES})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 warns of a null argument to memmove inside std::vector's copy assignment, inlined at -O2
@@ -25,15 +22,15 @@ if(TARGET qmp::bspline_occt)  # the STEP/IGES round trips read the files back wi
   target_link_libraries(qmp_tests PRIVATE qmp::bspline_occt ${QMP_OCCT_LIBRARIES})
   target_include_directories(qmp_tests SYSTEM PRIVATE ${QMP_OCCT_INCLUDE_DIR})
 endif()
-target_compile_definitions(qmp_tests PRIVATE
-  QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QMP_CLI="$<TARGET_FILE:qmp_cli>")
+# The absolute paths go to test_paths.cpp alone (test_paths.h says why).
+set(QMP_TEST_PATH_DEFINITIONS QMP_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" QMP_TEST_CLI="$<TARGET_FILE:qmp_cli>")
 # The benchmark's test runs the built qmp_bench (benchmarks are built by default; the target is
 # defined after this folder, which generator expressions and add_dependencies allow).
 if(QMP_BUILD_BENCHMARKS)
-  target_compile_definitions(qmp_tests PRIVATE QMP_BENCH="$<TARGET_FILE:qmp_bench>")
+  list(APPEND QMP_TEST_PATH_DEFINITIONS QMP_TEST_BENCH="$<TARGET_FILE:qmp_bench>")
   add_dependencies(qmp_tests qmp_bench)
 endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS "${QMP_TEST_PATH_DEFINITIONS}")
 include(GoogleTest)
 gtest_discover_tests(qmp_tests DISCOVERY_TIMEOUT 120)
 

@@ -2,6 +2,7 @@
 // that once failed) and test/fuzz/corpus (the seeds), in the regular build: fixed findings stay
 // fixed without clang or libFuzzer.
 #include "fuzz/fuzz_partition.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
 

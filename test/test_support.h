@@ -2,6 +2,8 @@
 #ifndef QMP_TEST_SUPPORT_H
 #define QMP_TEST_SUPPORT_H
 
+#include "test_paths.h"
+
 #include <qmp/Motorcycle_graph.h>
 #include <qmp/is_structured_partition.h>
 
