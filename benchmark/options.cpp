@@ -49,6 +49,7 @@ options:
   --fit-samples K     samples per quad along u and v for the deviation (default 8)
   --alpha A, --epsilon E  path cost F = -C + A D (defaults 0.4, 1.0)
   --rho R             feature edges for the feature coverage: theta > R (default 0.4)
+                      (angles in radians, or with the unit deg or rad, as in qmp)
   --no-fork           run every mesh in this process (VmHWM reset through /proc/self/clear_refs)
   --quiet             no progress line
 )";
@@ -143,9 +144,9 @@ bool parse_option(int argc, char** argv, int& i, Options& o) {
   } else if (a == "--alpha") {
     o.cost.alpha = qmp_common::parse_number(a, value());
   } else if (a == "--epsilon") {
-    o.cost.epsilon = qmp_common::parse_number(a, value());
+    o.cost.epsilon = qmp_common::parse_angle(a, value(), 0, 3.141592653589793);
   } else if (a == "--rho") {
-    o.rho = qmp_common::parse_number(a, value());
+    o.rho = qmp_common::parse_angle(a, value(), 0, 3.141592653589793);
   } else if (a == "--refined-dir") {
     o.refined_dir = value();
   } else if (a == "--html-dir") {

@@ -11,11 +11,20 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <set>
 #include <sstream>
 #include <utility>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace qmp_test;
 
@@ -141,15 +150,16 @@ TEST(Cli, SpeedControlAndPathFlippingStages) {
   EXPECT_EQ(covered, report["feature_coverage"]["covered_edges"].get<std::size_t>());
   EXPECT_EQ(run_qmp("partition " + off.string() + " --method pf --search sideways").status, 2);
   EXPECT_EQ(run_qmp("partition " + off.string() + " --alpha x").status, 2);
-  EXPECT_EQ(run_qmp("partition " + off.string() + " --method sc --search random --seed 3 --quiet").status, 0);
+  EXPECT_EQ(run_qmp("partition " + off.string() + " --method pf --search random --seed 3 --quiet").status, 0);
 }
 
 TEST(Cli, FeatureCurvesAndFlatPathRemoval) {
   const auto d = scratch_dir();
   const auto off = d / "bracket.off", json = d / "fc.json";
   ASSERT_EQ(run_qmp("example bracket -o " + off.string()).status, 0);
-  const Cli_run r = run_qmp("partition " + off.string() +
-                            " --method fc --stages --tau 4 --remove-flat --smooth-angle 30 --report " + json.string());
+  const Cli_run r =
+      run_qmp("partition " + off.string() +
+              " --method fc --stages --tau 4 --remove-flat --smooth-angle 30deg --report " + json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json report = nlohmann::json::parse(slurp(json));
   std::vector<std::string> names;
@@ -382,21 +392,49 @@ TEST(Cli, WritesTheFormatTheExtensionNames) {
   EXPECT_NO_THROW(qmp::IO::read_quad_mesh((d / "out.off").string(), m));
   EXPECT_EQ(num_faces(m), 1312u);
 
-  // OBJ: one group patch_N per patch, face for face
+  // OBJ: one group patch_N per patch, once, with its faces; each face in the group of its patch
   ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "out.obj").string()).status, 0);
   {
-    std::ifstream in(d / "out.obj");
-    std::vector<int> group_of_face;
-    int group = -1;
-    for (std::string line; std::getline(in, line);) {
-      if (line.rfind("g patch_", 0) == 0) group = std::stoi(line.substr(8));
-      if (line.rfind("f ", 0) == 0) group_of_face.push_back(group);
+    Mesh input;
+    qmp::IO::read_quad_mesh(off.string(), input);
+    std::map<std::vector<int>, int> patch_of_face;  // by its corners, 1-based as in OBJ
+    for (Mesh::Face_index f : faces(input)) {
+      std::vector<int> corners;
+      for (Mesh::Vertex_index v : vertices_around_face(input.halfedge(f), input))
+        corners.push_back(static_cast<int>(v) + 1);
+      patch_of_face[corners] = patch[f];
     }
-    EXPECT_EQ(group_of_face, patch);
+    std::ifstream in(d / "out.obj");
+    std::set<int> groups;
+    int group = -1;
+    std::size_t faces_read = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("g ", 0) == 0) {
+        ASSERT_EQ(line.rfind("g patch_", 0), 0u) << line;
+        group = std::stoi(line.substr(8));
+        EXPECT_TRUE(groups.insert(group).second) << "group " << group << " opened twice";
+      }
+      if (line.rfind("f ", 0) == 0) {
+        std::istringstream corners_in(line.substr(2));
+        std::vector<int> corners{std::istream_iterator<int>(corners_in), std::istream_iterator<int>()};
+        ASSERT_TRUE(patch_of_face.count(corners)) << line;
+        EXPECT_EQ(patch_of_face[corners], group) << line;
+        ++faces_read;
+      }
+    }
+    EXPECT_EQ(groups.size(), patches);
+    EXPECT_EQ(faces_read, patch.size());
   }
   Mesh o;
   EXPECT_NO_THROW(qmp::IO::read_quad_mesh((d / "out.obj").string(), o));
   EXPECT_EQ(num_faces(o), 1312u);
+
+  // VTU: VTK XML (meshio reads it back in MeshioReadsTheVtuWithThePatchOfEveryFace)
+  ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "out.vtu").string()).status, 0);
+  const std::string vtu = slurp(d / "out.vtu");
+  EXPECT_EQ(vtu.rfind("<?xml", 0), 0u);
+  EXPECT_NE(vtu.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+  EXPECT_NE(vtu.find("NumberOfCells=\"1312\""), std::string::npos);
 
   // PLY, whatever the case of the extension
   ASSERT_EQ(run_qmp("partition " + off.string() + " --quiet -o " + (d / "OUT.PLY").string()).status, 0);
@@ -411,34 +449,53 @@ TEST(Cli, WritesTheFormatTheExtensionNames) {
 TEST(Cli, OptionsThatDoNothingAndAnglesOutOfRangeAreRefused) {
   const auto d = bracket_folder("options");
   const std::string off = (d / "bracket.off").string();
-  for (const char* args : {"--method mcg --tau 4",
-                           "--method pf --no-tagging",
-                           "--method sc --remove-flat",
-                           "--method pf --no-remove-flat",
-                           "--method mcg --eta 1",
-                           "--method sc --smooth-angle 30",
-                           "--method pf --no-smoothness",
-                           "--no-remove-flat --smooth-angle 30",
-                           "--no-remove-flat --eta 1",
-                           "--no-smoothness --smooth-angle 30",
-                           "--smooth-angle -25",
-                           "--smooth-angle 200",
-                           "--rho 100",
-                           "--rho -1",
-                           "--epsilon 4",
-                           "--method mcg --feature-length 0.1",
-                           "--method sc --tagging-distance 0.1",
-                           "--tau 8 --feature-length 0.1",
-                           "--tau 8 --tagging-distance 0.05",
-                           "--no-tagging --tagging-distance 0.05",
-                           "--feature-length 2",
-                           "--feature-length -0.1",
-                           "--tagging-distance x"}) {
-    const Cli_run r = run_qmp("partition " + off + " --quiet " + std::string(args));
+  // each with the option the message must name
+  for (const auto& [args, named] : std::vector<std::pair<std::string, std::string>>{
+           {"--method mcg --tau 4", "--tau"},
+           {"--method pf --no-tagging", "--no-tagging"},
+           {"--method sc --remove-flat", "--remove-flat"},
+           {"--method pf --no-remove-flat", "--no-remove-flat"},
+           {"--method mcg --eta 1", "--eta"},
+           {"--method sc --smooth-angle 0.5", "--smooth-angle"},
+           {"--method pf --no-smoothness", "--no-smoothness"},
+           {"--no-remove-flat --smooth-angle 0.5", "--smooth-angle"},
+           {"--no-remove-flat --eta 1", "--eta"},
+           {"--no-smoothness --smooth-angle 0.5", "--smooth-angle"},
+           {"--smooth-angle -25deg", "--smooth-angle"},
+           {"--smooth-angle 200", "--smooth-angle"},
+           {"--rho 100", "--rho"},
+           {"--rho -1", "--rho"},
+           {"--epsilon 4", "--epsilon"},
+           {"--method mcg --feature-length 0.1", "--feature-length"},
+           {"--method sc --tagging-distance 0.1", "--tagging-distance"},
+           {"--tau 8 --feature-length 0.1", "--feature-length"},
+           {"--tau 8 --tagging-distance 0.05", "--tagging-distance"},
+           {"--no-tagging --tagging-distance 0.05", "--tagging-distance"},
+           {"--feature-length 2", "--feature-length"},
+           {"--feature-length -0.1", "--feature-length"},
+           {"--tagging-distance x", "--tagging-distance"},
+           // what does nothing or means nothing: no stage before mcg, no flipping in mcg and sc, a
+           // seed for the greedy search, a negative weight, an option given twice
+           {"--stages --method mcg", "--stages"},
+           {"--method mcg --search greedy", "--search"},
+           {"--method sc --search random", "--search"},
+           {"--seed 3", "--seed"},
+           {"--method pf --search greedy --seed 3", "--seed"},
+           {"--alpha -5", "--alpha"},
+           {"--alpha 0.3 --alpha 0.5", "--alpha"},
+           {"--method pf --method fc", "--method"},
+           {"--remove-flat --no-remove-flat", "--no-remove-flat"},
+           {"--report - ", "--quiet"},
+           {"--quiet", "--quiet"},
+           {"--html a.html --html b.html", "--html"}}) {
+    const Cli_run r = run_qmp("partition " + off + " --quiet " + args);
     EXPECT_EQ(r.status, 2) << args;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << "one line and the hint: " << r.err;
+    EXPECT_NE(r.err.find("option " + named), std::string::npos) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("(qmp partition --help shows its options)"), std::string::npos) << r.err;
   }
-  EXPECT_EQ(run_qmp("partition " + off + " --quiet --smooth-angle 180 --rho 3.14").status, 0);
+  EXPECT_EQ(run_qmp("partition " + off + " --quiet --smooth-angle 180deg --rho 3.14").status, 0);
+  EXPECT_EQ(run_qmp("partition " + off + " --quiet --alpha 0 --stages --method sc").status, 0);
 
   // --opt=value is --opt value
   const auto a = d / "a.json", b = d / "b.json";
@@ -502,4 +559,240 @@ TEST(Cli, ExitStatusesAreTheDocumentedOnes) {
   EXPECT_EQ(fit.status, 3) << fit.err;
   EXPECT_EQ(fit.err, "qmp: error: the computation failed: qmp::bspline: the mesh has no non-degenerate face\n");
   EXPECT_FALSE(std::filesystem::exists(report)) << "a failing run writes nothing";
+}
+
+// One rule for every angle option: radians bare, or the unit deg or rad; a bare number that is
+// surely in degrees is refused and the message says so.
+TEST(Cli, EveryAngleOptionTakesRadiansOrAUnit) {
+  const auto d = bracket_folder("angles");
+  const std::string off = (d / "bracket.off").string();
+  auto report = [&](const std::string& args) {
+    const auto json = d / "angles.json";
+    const Cli_run r = run_qmp("partition " + off + " --quiet --report " + json.string() + " " + args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    return r.status == 0 ? nlohmann::json::parse(slurp(json)) : nlohmann::json();
+  };
+  // the README's radian value, the same in degrees and with its unit, and the default (25 degrees)
+  const nlohmann::json radians = report("--smooth-angle 0.436"), degrees = report("--smooth-angle 25deg"),
+                       with_unit = report("--smooth-angle 0.436rad"), by_default = report("");
+  EXPECT_NEAR(radians["parameters"]["smooth_angle_degrees"].get<double>(), 24.98, 0.01);
+  EXPECT_NEAR(degrees["parameters"]["smooth_angle_degrees"].get<double>(), 25, 1e-12);
+  EXPECT_EQ(with_unit["parameters"]["smooth_angle_degrees"], radians["parameters"]["smooth_angle_degrees"]);
+  EXPECT_EQ(radians["face_patch"], by_default["face_patch"]);
+  EXPECT_EQ(degrees["face_patch"], by_default["face_patch"]);
+  // --rho and --epsilon the same way
+  EXPECT_DOUBLE_EQ(report("--rho 0.4rad")["parameters"]["rho"].get<double>(), 0.4);
+  EXPECT_NEAR(report("--rho 30deg")["parameters"]["rho"].get<double>(), 0.5235987755982988, 1e-15);
+  EXPECT_NEAR(report("--epsilon 180deg")["parameters"]["epsilon"].get<double>(), 3.141592653589793, 1e-15);
+
+  for (const char* option : {"--smooth-angle", "--rho", "--epsilon"}) {
+    const Cli_run surely = run_qmp("partition " + off + " --quiet " + option + " 25");
+    EXPECT_EQ(surely.status, 2) << option;
+    EXPECT_NE(
+        surely.err.find("option " + std::string(option) + " takes radians: '25' is surely in degrees; write 25deg"),
+        std::string::npos)
+        << surely.err;
+    for (const char* bad : {"200deg", "-1deg", "4rad", "deg", "25 deg", "25degrees", "0.4radx"}) {
+      const Cli_run r = run_qmp("partition " + off + " --quiet " + option + " '" + bad + "'");
+      EXPECT_EQ(r.status, 2) << option << " " << bad;
+      EXPECT_NE(r.err.find("option " + std::string(option)), std::string::npos) << r.err;
+    }
+  }
+  const Cli_run range = run_qmp("partition " + off + " --quiet --rho 200deg");
+  EXPECT_NE(range.err.find("needs an angle from 0 (0deg) to pi (180deg), not '200deg'"), std::string::npos)
+      << range.err;
+
+  // qmp fit's --feature-angle, by the same rule
+  const Cli_run fit = run_qmp("fit " + off + " --quiet --feature-angle 23deg");
+  if (fit.err.find("unknown command") != std::string::npos) GTEST_SKIP() << "built without the B-spline module";
+  EXPECT_EQ(fit.status, 0) << fit.err;
+  const Cli_run fit_degrees = run_qmp("fit " + off + " --quiet --feature-angle 23");
+  EXPECT_EQ(fit_degrees.status, 2);
+  EXPECT_NE(fit_degrees.err.find("surely in degrees; write 23deg"), std::string::npos) << fit_degrees.err;
+  EXPECT_EQ(run_qmp("fit " + off + " --quiet --feature-angle 180deg").status, 2);
+}
+
+// `qmp COMMAND --help` prints that command's own help; `qmp` alone a short usage.
+TEST(Cli, EveryCommandHasItsOwnHelp) {
+  const Cli_run bare = run_qmp("");
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_LE(std::count(bare.err.begin(), bare.err.end(), '\n'), 12) << bare.err;
+  EXPECT_NE(bare.err.find("qmp partition INPUT"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("qmp COMMAND --help"), std::string::npos) << bare.err;
+
+  const bool fit = run_qmp("fit --help").status == 0;
+  std::vector<std::string> commands{"partition", "view", "example"};
+  if (fit) commands.push_back("fit");
+  std::set<std::string> texts;
+  for (const std::string& command : commands) {
+    const Cli_run help = run_qmp(command + " --help");
+    EXPECT_EQ(help.status, 0) << command;
+    EXPECT_EQ(help.out.rfind("qmp " + command + " ", 0), 0u) << command << " help starts with its synopsis:\n"
+                                                             << help.out;
+    EXPECT_NE(help.out.find("Exit status"), std::string::npos) << command;
+    EXPECT_EQ(run_qmp("help " + command).out, help.out) << command;
+    EXPECT_EQ(run_qmp(command + " x.off -h").out, help.out) << command;
+    texts.insert(help.out);
+  }
+  EXPECT_EQ(texts.size(), commands.size()) << "every command's help is its own";
+  const std::string partition = run_qmp("partition --help").out, example = run_qmp("example --help").out;
+  EXPECT_NE(partition.find("--smooth-angle"), std::string::npos);
+  EXPECT_EQ(partition.find("--samples-per-quad"), std::string::npos) << "fit's options are not partition's";
+  EXPECT_EQ(example.find("--method"), std::string::npos);
+  EXPECT_NE(example.find("bracket"), std::string::npos);
+  EXPECT_EQ(run_qmp("help frobnicate").status, 2);
+
+  if (!fit) return;
+  const std::string help = run_qmp("fit --help").out;
+  const std::string synopsis = help.substr(0, help.find("\n  Partitions"));
+  EXPECT_NE(synopsis.find("--html FIT.html"), std::string::npos) << synopsis;
+  const std::size_t report = help.find("    --report FILE");
+  ASSERT_NE(report, std::string::npos);
+  const std::string described = help.substr(report, help.find("\n    --", report + 1) - report);
+  for (const char* part : {"deviation", "continuity", "CAD summary"})
+    EXPECT_NE(described.find(part), std::string::npos) << part << " in: " << described;
+  EXPECT_NE(help.find("--smooth-angle"), std::string::npos) << "fit takes the partition options";
+}
+
+// SIGINT, SIGTERM or SIGHUP in the output stage: every temporary is removed, and the process ends
+// by the signal. The mesh output's temporary is made a FIFO before qmp starts (`exec` keeps the
+// shell's pid, which names the temporary): qmp blocks writing it, after its other outputs went to
+// their temporaries.
+TEST(Cli, AnInterruptedRunLeavesNoFile) {
+  const auto d = bracket_folder("interrupted");
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    const std::string script =
+        "mkfifo \"$0/out.off.partial-$$\" && exec \"$1\" partition \"$0/bracket.off\" --quiet --report \"$0/r.json\" "
+        "--html \"$0/v.html\" --layout \"$0/l.obj\" -o \"$0/out.off\"";
+    const std::string folder = d.string(), tool = QMP_CLI;
+    std::vector<char*> argv{const_cast<char*>("sh"),           const_cast<char*>("-c"),
+                            const_cast<char*>(script.c_str()), const_cast<char*>(folder.c_str()),
+                            const_cast<char*>(tool.c_str()),   nullptr};
+    posix_spawnattr_t attributes;  // the three signals at their default action, whatever the test's are
+    posix_spawnattr_init(&attributes);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, s);
+    posix_spawnattr_setsigdefault(&attributes, &defaults);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, &attributes, argv.data(), environ), 0);
+    posix_spawnattr_destroy(&attributes);
+    const std::string suffix = ".partial-" + std::to_string(pid);
+    const auto fifo = d / ("out.off" + suffix);
+    for (int k = 0; k < 6000 && !std::filesystem::exists(fifo); ++k) ::usleep(10000);
+    ASSERT_TRUE(std::filesystem::exists(fifo));
+    // A reader lets qmp open the FIFO; with a pipe of one page, the mesh does not fit in it.
+    const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(fd, 0);
+    ::fcntl(fd, F_SETPIPE_SZ, 4096);
+    pollfd ready{fd, POLLIN, 0};
+    ASSERT_EQ(::poll(&ready, 1, 60000), 1) << "qmp does not write its mesh";
+    char first = 0;
+    ASSERT_EQ(::read(fd, &first, 1), 1);
+    EXPECT_EQ(first, 'O');  // OFF: qmp is writing the mesh, its other outputs are written
+    for (const char* other : {"r.json", "v.html", "l.obj"})
+      EXPECT_TRUE(std::filesystem::exists(d / (other + suffix))) << other;
+    ASSERT_EQ(::kill(pid, signal), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ::close(fd);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal) << "signal " << signal << ", status " << status;
+    std::vector<std::string> left;
+    for (const auto& entry : std::filesystem::directory_iterator(d)) left.push_back(entry.path().filename().string());
+    EXPECT_EQ(left, std::vector<std::string>{"bracket.off"}) << "signal " << signal;
+  }
+}
+
+// -o out.vtu: VTK XML that meshio (Debian's python3-meshio), ParaView's reader's peer, reads back
+// with every point, every quad and the patch of every face.
+TEST(Cli, MeshioReadsTheVtuWithThePatchOfEveryFace) {
+  std::string python;
+  for (const char* candidate : {"/usr/bin/python3", "python3"})
+    if (python.empty() && std::system((std::string(candidate) + " -c 'import meshio' 2>/dev/null").c_str()) == 0)
+      python = candidate;
+  if (python.empty())
+    GTEST_SKIP() << "python3-meshio is not installed (apt-get install python3-meshio): no VTU read back";
+  const auto d = bracket_folder("vtu");
+  const auto script = d / "read.py";
+  std::ofstream(script) << "import meshio, sys\n"
+                           "m = meshio.read(sys.argv[1])\n"
+                           "print(len(m.points), len(m.cells))\n"
+                           "for p in m.points: print(*(repr(float(x)) for x in p))\n"
+                           "for block, patch in zip(m.cells, m.cell_data['patch']):\n"
+                           "    for cell, k in zip(block.data, patch): print(block.type, *cell, k)\n";
+  std::vector<std::filesystem::path> inputs{d / "bracket.off"};
+  if (!shared_meshes().empty()) inputs.push_back(shared_meshes() / "paper" / "fandisk.off");
+  for (const auto& input : inputs) {
+    const auto vtu = d / "out.vtu", json = d / "r.json";
+    ASSERT_EQ(
+        run_qmp("partition " + input.string() + " --quiet -o " + vtu.string() + " --report " + json.string()).status,
+        0);
+    const std::vector<int> patch = report_face_patch(json);
+    Mesh m;
+    qmp::IO::read_quad_mesh(input.string(), m);
+    const Cli_run read = run_command(python + " " + script.string() + " " + vtu.string(), d);
+    ASSERT_EQ(read.status, 0) << read.err;
+    std::istringstream in(read.out);
+    std::size_t points = 0, blocks = 0;
+    in >> points >> blocks;
+    ASSERT_EQ(points, num_vertices(m)) << input;
+    EXPECT_EQ(blocks, 1u) << "one block of quads";
+    for (Mesh::Vertex_index v : vertices(m)) {
+      double x = 0, y = 0, z = 0;
+      in >> x >> y >> z;
+      EXPECT_EQ(Point(x, y, z), m.point(v)) << "vertex " << v << " exactly";
+    }
+    for (Mesh::Face_index f : faces(m)) {
+      std::string type;
+      int k = -1;
+      std::vector<std::size_t> corners(4), expected;
+      in >> type >> corners[0] >> corners[1] >> corners[2] >> corners[3] >> k;
+      ASSERT_TRUE(in) << "face " << f;
+      EXPECT_EQ(type, "quad");
+      for (Mesh::Vertex_index v : vertices_around_face(m.halfedge(f), m)) expected.push_back(v);
+      EXPECT_EQ(corners, expected) << "face " << f;
+      EXPECT_EQ(k, patch[f]) << "face " << f;
+    }
+    std::string rest;
+    EXPECT_FALSE(in >> rest) << "more cells than faces: " << rest;
+  }
+}
+
+// No sharp edge at all: the report and the summary say there is nothing to cover, not "1 of 0".
+TEST(Cli, NothingToCoverIsSaid) {
+  const auto d = bracket_folder("no_feature");
+  const std::string off = (d / "bracket.off").string();
+  const auto json = d / "r.json";
+  const Cli_run r = run_qmp("partition " + off + " --rho 180deg --stages --report " + json.string() + " --html " +
+                            (d / "v.html").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(report["feature_coverage"]["feature_edges"], 0);
+  EXPECT_TRUE(report["feature_coverage"]["weight"].is_null()) << report["feature_coverage"].dump();
+  for (const auto& st : report["stages"]) EXPECT_TRUE(st["feature_coverage"].is_null()) << st["name"];
+  EXPECT_NE(r.out.find("no feature edge to cover (none sharper than rho = 3.14159)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("feature coverage 1"), std::string::npos) << r.out;
+  // with feature edges, the share
+  ASSERT_EQ(run_qmp("partition " + off + " --quiet --report " + json.string()).status, 0);
+  const double weight = nlohmann::json::parse(slurp(json))["feature_coverage"]["weight"];
+  EXPECT_GT(weight, 0);
+  EXPECT_LE(weight, 1);
+}
+
+// qmp fit --surface uniform prints its STEP and IGES lines as the watertight model does.
+TEST(Cli, UniformSurfacesPrintTheirCadSummary) {
+  const auto d = bracket_folder("uniform");
+  const std::string off = (d / "bracket.off").string();
+  const std::string step = (d / "b.step").string(), iges = (d / "b.igs").string();
+  const auto json = d / "fit.json";
+  const Cli_run r =
+      run_qmp("fit " + off + " --surface uniform --step " + step + " --iges " + iges + " --report " + json.string());
+  if (r.err.find("unknown command") != std::string::npos || r.err.find("OpenCASCADE") != std::string::npos)
+    GTEST_SKIP() << "built without the B-spline module or OpenCASCADE";
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::size_t patches = nlohmann::json::parse(slurp(json))["partition"]["patches"];
+  for (const std::string& file : {step, iges})
+    EXPECT_NE(r.out.find("\n" + file + ": " + std::to_string(patches) + " faces, one per patch"), std::string::npos)
+        << r.out;
 }

@@ -1,6 +1,6 @@
 // The documentation cannot drift from the code: every C++ block of README.md and doc/*.md is a file
 // of examples/snippets/ (compared here, compiled into this test and run), every documented command
-// runs, and every option of `qmp --help` is in README's synopsis.
+// runs, and every option of the tool's help (`qmp --help`, `qmp COMMAND --help`) is in README's synopsis.
 #include "../examples/snippets/partition_file.cpp"
 #include "../examples/snippets/stage_by_stage.cpp"
 #if __has_include(<Eigen/Sparse>)
@@ -69,10 +69,15 @@ int run(const std::string& command) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
+// `qmp --help` and every command's own help (a command the build lacks adds nothing).
 std::string help_text() {
   const fs::path out = fs::temp_directory_path() / ("qmp_docs_help_" + std::to_string(::getpid()));
-  EXPECT_EQ(run(std::string(QMP_CLI) + " --help >" + out.string()), 0);
-  const std::string text = slurp(out);
+  std::string text;
+  for (const char* command : {"", "partition", "fit", "view", "example"}) {
+    const bool known = run(std::string(QMP_CLI) + " " + command + " --help >" + out.string() + " 2>/dev/null") == 0;
+    EXPECT_TRUE(known || std::string(command) == "fit") << command;
+    if (known) text += slurp(out);
+  }
   fs::remove(out);
   return text;
 }

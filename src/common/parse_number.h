@@ -1,6 +1,6 @@
-// Numbers given to command-line options, for the tool and the benchmark: the whole text must be
-// the number, and a bad value is reported with the option's name. Header-only; `Error` is the
-// exception type the caller reports usage errors with.
+// Numbers and angles given to command-line options, for the tool and the benchmark: the whole text
+// must be the value, and a bad value is reported with the option's name. Header-only; `Error` is
+// the exception type the caller reports usage errors with.
 #ifndef QMP_COMMON_PARSE_NUMBER_H
 #define QMP_COMMON_PARSE_NUMBER_H
 
@@ -11,18 +11,22 @@
 
 namespace qmp_common {
 
-/// The finite number `text` given to `option`. \throws Error otherwise.
-template <typename Error = std::invalid_argument>
-double parse_number(const std::string& option, const std::string& text) {
+/// Whether the whole of `text` is a finite number, then put into `value`.
+inline bool read_finite_number(const std::string& text, double& value) {
   std::size_t used = 0;
-  double value = 0;
   try {
     value = std::stod(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return false;
   }
-  if (used != text.size() || !std::isfinite(value))
-    throw Error("option " + option + " needs a number, not '" + text + "'");
+  return used == text.size() && std::isfinite(value);
+}
+
+/// The finite number `text` given to `option`. \throws Error otherwise.
+template <typename Error = std::invalid_argument>
+double parse_number(const std::string& option, const std::string& text) {
+  double value = 0;
+  if (!read_finite_number(text, value)) throw Error("option " + option + " needs a number, not '" + text + "'");
   return value;
 }
 
@@ -40,6 +44,41 @@ long parse_integer(const std::string& option, const std::string& text, long lo, 
     throw Error("option " + option + " needs an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
                 ", not '" + text + "'");
   return value;
+}
+
+/// The angle `text` given to `option`, in radians, which must lie in [lo, hi] (within [0, pi]): a
+/// number with the unit `deg` or `rad` (`25deg`, `0.436rad`), or a bare number, in radians as
+/// everywhere in qmp. A bare number above `hi` that would be in range in degrees is surely in
+/// degrees: the error says so.
+/// \throws Error otherwise.
+template <typename Error = std::invalid_argument>
+double parse_angle(const std::string& option, const std::string& text, double lo, double hi) {
+  const double pi = 3.14159265358979323846;
+  auto ends_with = [&](const char* unit) {
+    const std::size_t n = std::char_traits<char>::length(unit);
+    return text.size() > n && text.compare(text.size() - n, n, unit) == 0;
+  };
+  const bool degrees = ends_with("deg"), radians = ends_with("rad");
+  const std::string number = degrees || radians ? text.substr(0, text.size() - 3) : text;
+  double value = 0;
+  if (!read_finite_number(number, value))
+    throw Error("option " + option + " needs an angle (radians, or with the unit deg or rad: 25deg, 0.436rad), not '" +
+                text + "'");
+  const double angle = degrees ? value * pi / 180 : value;
+  if (!degrees && !radians && value > hi && value * pi / 180 >= lo && value * pi / 180 <= hi)
+    throw Error("option " + option + " takes radians: '" + text + "' is surely in degrees; write " + text + "deg");
+  if (!(angle >= lo && angle <= hi)) {
+    auto both = [&](double x) {
+      std::string r = std::to_string(x), d = std::to_string(x * 180 / pi);
+      for (std::string* s : {&r, &d}) {  // the digits that say something
+        s->erase(s->find_last_not_of('0') + 1);
+        if (s->back() == '.') s->pop_back();
+      }
+      return (x == pi ? std::string("pi") : r) + " (" + d + "deg)";
+    };
+    throw Error("option " + option + " needs an angle from " + both(lo) + " to " + both(hi) + ", not '" + text + "'");
+  }
+  return angle;
 }
 
 }  // namespace qmp_common

@@ -58,13 +58,14 @@ inline double ms_since(std::chrono::steady_clock::time_point start) {
 CGAL::IO::Color patch_colour(std::size_t patch);
 
 /// The output formats of `-o`, by the file's extension (case-insensitive).
-enum class Mesh_format { off, obj, ply };
+enum class Mesh_format { off, obj, ply, vtu };
 
 /// The format that `file`'s extension names. \throws Usage_error for any other extension.
 Mesh_format mesh_format(const std::string& file);
 
 /// Writes `mesh` to `path` in `format` with the patch of every face: PLY with a face property
-/// `patch` (int) and a colour, OFF with a colour per face, OBJ with one group `patch_N` per patch.
+/// `patch` (int) and a colour, OFF with a colour per face, OBJ with one group `patch_N` per patch
+/// (its faces together), VTU (VTK XML UnstructuredGrid) with quad cells and the cell data `patch`.
 /// \throws Output_error naming `target`.
 void write_patch_mesh(const std::string& path, const std::string& target, Mesh_format format, const Mesh& mesh,
                       const std::vector<int>& face_patch);
@@ -90,7 +91,8 @@ struct Partition_options {
   std::vector<std::string> given;  // the options given on the command line, for check()
 
   /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
-  /// fc, `--smooth-angle` without removal or with `--no-smoothness`, ...).
+  /// fc, `--smooth-angle` without removal or with `--no-smoothness`, `--stages` with mcg, `--seed`
+  /// without `--search random`, ...) and for an option given twice.
   void check() const;
 
   qmp::Method method_enum() const;
@@ -142,6 +144,12 @@ struct Stage_result {
 /// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
 inline double parse_number(const std::string& option, const std::string& text) {
   return qmp_common::parse_number<Usage_error>(option, text);
+}
+
+/// The angle `text` given to `option` in radians, in [lo, hi]: a bare number in radians, or with
+/// the unit deg or rad (qmp_common::parse_angle()). \throws Usage_error otherwise.
+inline double parse_angle(const std::string& option, const std::string& text, double lo, double hi) {
+  return qmp_common::parse_angle<Usage_error>(option, text, lo, hi);
 }
 
 /// The integer `text` given to `option`, in [lo, hi]. \throws Usage_error otherwise.

@@ -73,7 +73,8 @@ Mesh_format mesh_format(const std::string& file) {
   if (ext == ".ply") return Mesh_format::ply;
   if (ext == ".off") return Mesh_format::off;
   if (ext == ".obj") return Mesh_format::obj;
-  throw Usage_error("output " + file + ": unknown mesh format '" + ext + "' (qmp writes .off, .obj and .ply)");
+  if (ext == ".vtu") return Mesh_format::vtu;
+  throw Usage_error("output " + file + ": unknown mesh format '" + ext + "' (qmp writes .off, .obj, .ply and .vtu)");
 }
 
 namespace {
@@ -121,6 +122,59 @@ bool little_endian() {
   unsigned char first = 0;
   std::memcpy(&first, &one, 1);
   return first == 1;
+}
+
+// Base64 (RFC 4648), as VTK's XML files hold binary data inline.
+class Base64_output {
+ public:
+  explicit Base64_output(Buffered_output& out) : out_(out) {}
+  ~Base64_output() { finish(); }
+  template <typename T>
+  void binary(const T& x) {
+    const unsigned char* bytes = reinterpret_cast<const unsigned char*>(&x);
+    for (std::size_t k = 0; k < sizeof x; ++k) byte(bytes[k]);
+  }
+  // the last group, padded with '='
+  void finish() {
+    if (held_ == 0) return;
+    const unsigned v = group_ << (8 * (3 - held_));
+    for (int k = 0; k < 4; ++k) out_.character(k <= held_ ? digit(v >> (18 - 6 * k)) : '=');
+    held_ = 0;
+    group_ = 0;
+  }
+
+ private:
+  static char digit(unsigned six) {
+    return "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/"[six & 63];
+  }
+  void byte(unsigned char b) {
+    group_ = (group_ << 8) | b;
+    if (++held_ == 3) {
+      for (int k = 0; k < 4; ++k) out_.character(digit(group_ >> (18 - 6 * k)));
+      held_ = 0;
+      group_ = 0;
+    }
+  }
+  Buffered_output& out_;
+  unsigned group_ = 0;
+  int held_ = 0;
+};
+
+// One VTK XML DataArray of `count` values of the type named `type`, base64 of an 8-byte byte count
+// then the values, each written by `value(i, base64)`. One component is VTK's default, unsaid, so
+// that readers (meshio) give a flat array.
+template <typename Value>
+void vtk_data_array(Buffered_output& out, const char* type, const char* name, int components, std::size_t count,
+                    std::size_t bytes_per_value, Value value) {
+  out.text(std::string("<DataArray type=\"") + type + "\" Name=\"" + name + "\"" +
+           (components > 1 ? " NumberOfComponents=\"" + std::to_string(components) + "\"" : std::string()) +
+           " format=\"binary\">\n");
+  {
+    Base64_output base64(out);
+    base64.binary(static_cast<std::uint64_t>(count * bytes_per_value));
+    for (std::size_t i = 0; i < count; ++i) value(i, base64);
+  }
+  out.text("\n</DataArray>\n");
 }
 
 void write_point(Buffered_output& out, const Mesh::Point& p) {
@@ -190,27 +244,65 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
         }
         out.character('\n');
       }
-    } else {
-      // OBJ: one group per patch, reopened whenever the file's face order comes back to it
+    } else if (format == Mesh_format::obj) {
+      // OBJ: one group per patch, its faces together (in the file's order within the patch)
       out.text("# qmp partition: the faces of patch N are in group patch_N\n");
       for (Mesh::Vertex_index v : vertices(mesh)) {
         out.text("v ", 2);
         write_point(out, mesh.point(v));
       }
-      int group = -1;
-      for (Mesh::Face_index f : faces(mesh)) {
-        if (face_patch[f] != group) {
-          out.text("g patch_", 8);
-          out.number(group = face_patch[f]);
+      std::vector<std::vector<Mesh::Face_index>> faces_of(colour.size());
+      for (Mesh::Face_index f : faces(mesh)) faces_of[static_cast<std::size_t>(face_patch[f])].push_back(f);
+      for (std::size_t p = 0; p < faces_of.size(); ++p) {
+        if (faces_of[p].empty()) continue;
+        out.text("g patch_", 8);
+        out.number(p);
+        out.character('\n');
+        for (Mesh::Face_index f : faces_of[p]) {
+          out.character('f');
+          for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) {
+            out.character(' ');
+            out.number(static_cast<std::size_t>(v) + 1);
+          }
           out.character('\n');
         }
-        out.character('f');
-        for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) {
-          out.character(' ');
-          out.number(static_cast<std::size_t>(v) + 1);
-        }
-        out.character('\n');
       }
+    } else {
+      // VTK XML UnstructuredGrid (ParaView, meshio): the quads as VTK_QUAD cells, the patch as the
+      // cell data `patch`, every array base64 binary in the machine's byte order, points exact
+      std::vector<Mesh::Vertex_index> corner;
+      for (Mesh::Face_index f : faces(mesh))
+        for (Mesh::Vertex_index v : vertices_around_face(mesh.halfedge(f), mesh)) corner.push_back(v);
+      const std::vector<Mesh::Face_index> cells(faces(mesh).begin(), faces(mesh).end());
+      out.text(std::string("<?xml version=\"1.0\"?>\n<!-- qmp partition: the cell data patch is the patch id -->\n"
+                           "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"") +
+               (little_endian() ? "LittleEndian" : "BigEndian") +
+               "\" header_type=\"UInt64\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"" +
+               std::to_string(num_vertices(mesh)) + "\" NumberOfCells=\"" + std::to_string(cells.size()) +
+               "\">\n<Points>\n");
+      const std::vector<Mesh::Vertex_index> points(vertices(mesh).begin(), vertices(mesh).end());
+      vtk_data_array(out, "Float64", "Points", 3, points.size(), 24, [&](std::size_t i, Base64_output& b) {
+        const auto& p = mesh.point(points[i]);
+        for (double x : {static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())})
+          b.binary(x);
+      });
+      out.text("</Points>\n<Cells>\n");
+      vtk_data_array(out, "Int64", "connectivity", 1, corner.size(), 8, [&](std::size_t i, Base64_output& b) {
+        b.binary(static_cast<std::int64_t>(static_cast<std::size_t>(corner[i])));
+      });
+      std::vector<std::int64_t> offset;  // the end of each cell's corners
+      for (Mesh::Face_index f : cells)
+        offset.push_back((offset.empty() ? 0 : offset.back()) + static_cast<std::int64_t>(degree(f, mesh)));
+      vtk_data_array(out, "Int64", "offsets", 1, offset.size(), 8,
+                     [&](std::size_t i, Base64_output& b) { b.binary(offset[i]); });
+      const unsigned char vtk_quad = 9;
+      vtk_data_array(out, "UInt8", "types", 1, cells.size(), 1,
+                     [&](std::size_t, Base64_output& b) { b.binary(vtk_quad); });
+      out.text("</Cells>\n<CellData Scalars=\"patch\">\n");
+      vtk_data_array(out, "Int32", "patch", 1, cells.size(), 4, [&](std::size_t i, Base64_output& b) {
+        b.binary(static_cast<std::int32_t>(face_patch[cells[i]]));
+      });
+      out.text("</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     }
   }
   stream.flush();
@@ -252,14 +344,15 @@ const char* const partition_options_help =
     "                         mcg: the motorcycle graph of Eppstein et al. (canonical baseline);\n"
     "                         sc: speed control, particles run at the dihedral angle of their edge;\n"
     "                         pf: speed control, then path flipping\n"
-    "    --stages             also run the methods before M (mcg, sc, pf) and report each stage\n"
-    "    --alpha A            weight of flat edges in the path cost F = -C + A D (default 0.4)\n"
-    "    --epsilon E          an edge with dihedral angle <= E radians is flat, E in [0, pi]\n"
-    "                         (default 1.0; 0.2 for smooth models)\n"
-    "    --rho R              feature edges have a dihedral angle > R radians, R in [0, pi]: they make\n"
-    "                         the feature curves of fc and the reported feature coverage (default 0.4)\n"
-    "    --search greedy|random  path flipping search (default greedy)\n"
-    "    --seed N             seed of the random search (default 0)\n"
+    "    --stages             also run the methods before M (mcg, sc, pf; not with mcg) and report\n"
+    "                         each stage with its paths and patches\n"
+    "    --alpha A            weight of flat edges in the path cost F = -C + A D, A >= 0 (default 0.4)\n"
+    "    --epsilon E          an edge with dihedral angle <= E is flat, E in [0, pi] (default 1.0;\n"
+    "                         0.2 for smooth models)\n"
+    "    --rho R              feature edges have a dihedral angle > R, R in [0, pi]: they make the\n"
+    "                         feature curves of fc and the reported feature coverage (default 0.4)\n"
+    "    --search greedy|random  pf, fc: path flipping search (default greedy)\n"
+    "    --seed N             --search random: its seed (default 0)\n"
     "    --feature-length L   fc: feature curves shorter than L times the bounding-box diagonal are\n"
     "                         discarded, L in [0, 1] (default 0.1)\n"
     "    --tagging-distance D fc: tagging drops the sharp edges less than D times the diagonal beside\n"
@@ -271,28 +364,34 @@ const char* const partition_options_help =
     "    --no-tagging         fc: keep the sharp edges alongside a feature curve\n"
     "    --no-remove-flat     fc: no flat path removal (--remove-flat, the default, removes them)\n"
     "    --eta H              removal: the cost above which a path is flat (default 0)\n"
-    "    --smooth-angle P     removal: a path is kept where removing it would leave a kink above P\n"
-    "                         degrees, P in [0, 180] (default 25)\n"
+    "    --smooth-angle P     removal: a path is kept where removing it would leave a kink above P,\n"
+    "                         P in [0, pi] (default 25deg = 0.436)\n"
     "    --no-smoothness      removal: no smoothness criterion\n"
+    "  Angles (--epsilon, --rho, --smooth-angle, and --feature-angle of qmp fit) are radians, or take\n"
+    "  the unit deg or rad: 25deg, 0.436rad; a bare number above pi is refused as surely degrees.\n"
     "  An option that does nothing with the chosen method (--tau without fc, --smooth-angle with\n"
-    "  --no-remove-flat or --no-smoothness, ...) is an error. --opt=value is --opt value.\n";
+    "  --no-remove-flat or --no-smoothness, --stages with mcg, --seed without --search random, ...),\n"
+    "  an option given twice and a value outside its range are errors. --opt=value is --opt value.\n";
 
 namespace {
 
 template <typename Value, typename Angle>
 bool parse_option(const std::vector<std::string>& args, std::size_t& i, Partition_options& options, Value value,
-                  Angle angle, double pi) {
+                  Angle angle) {
   const std::string& a = args[i];
   if (a == "--method") {
     options.method = value();
     if (options.method != "mcg" && options.method != "sc" && options.method != "pf" && options.method != "fc")
       throw Usage_error("unknown method '" + options.method + "' (available: mcg, sc, pf, fc)");
   } else if (a == "--alpha") {
-    options.alpha = parse_number(a, value());
+    const std::string& text = value();
+    options.alpha = parse_number(a, text);
+    if (!(options.alpha >= 0))  // a negative weight would reward flat edges
+      throw Usage_error("option --alpha weighs the flat edges of a path: it needs a number >= 0, not '" + text + "'");
   } else if (a == "--epsilon") {
-    options.epsilon = angle(0, pi, "radians");
+    options.epsilon = angle();
   } else if (a == "--rho") {
-    options.rho = angle(0, pi, "radians");
+    options.rho = angle();
   } else if (a == "--tau") {
     options.tau = static_cast<std::size_t>(parse_integer(a, value(), 1, 1000000));
   } else if (a == "--feature-length" || a == "--tagging-distance") {
@@ -313,7 +412,7 @@ bool parse_option(const std::vector<std::string>& args, std::size_t& i, Partitio
   } else if (a == "--eta") {
     options.eta = parse_number(a, value());
   } else if (a == "--smooth-angle") {
-    options.smooth_angle = angle(0, 180, "degrees") * pi / 180;
+    options.smooth_angle = angle();
   } else if (a == "--no-smoothness") {
     options.smoothness = false;
   } else if (a == "--search") {
@@ -340,23 +439,25 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
     if (i + 1 >= args.size()) throw Usage_error("option " + a + " needs a value");
     return args[++i];
   };
-  const double pi = boost::math::constants::pi<double>();
-  auto angle = [&](double lo, double hi, const char* unit) {
-    const std::string& text = value();
-    const double x = parse_number(a, text);
-    if (x < lo || x > hi)
-      throw Usage_error("option " + a + " needs an angle from " + (hi > 4 ? "0 to 180" : "0 to pi (3.14159...)") + " " +
-                        unit + ", not '" + text + "'");
-    return x;
-  };
+  auto angle = [&]() { return parse_angle(a, value(), 0, boost::math::constants::pi<double>()); };
   const std::size_t before = i;
-  const bool known = parse_option(args, i, options, value, angle, pi);
+  const bool known = parse_option(args, i, options, value, angle);
   if (known) options.given.push_back(args[before]);
   return known;
 }
 
 void Partition_options::check() const {
   auto has = [&](const char* o) { return std::find(given.begin(), given.end(), o) != given.end(); };
+  for (auto o = given.begin(); o != given.end(); ++o)
+    if (std::find(given.begin(), o, *o) != o) throw Usage_error("option " + *o + " is given twice");
+  if (has("--remove-flat") && has("--no-remove-flat"))
+    throw Usage_error("option --no-remove-flat contradicts --remove-flat: give one or the other");
+  if (has("--stages") && method == "mcg")
+    throw Usage_error("option --stages runs the methods before the chosen one, and none comes before mcg");
+  if (has("--search") && (method == "mcg" || method == "sc"))
+    throw Usage_error("option --search sets path flipping, which --method " + method + " does not run");
+  if (has("--seed") && search != qmp::Flip_search::random)
+    throw Usage_error("option --seed seeds the random search: it needs --search random");
   const bool fc = method == "fc";
   for (const char* o : {"--tau", "--feature-length", "--tagging-distance", "--no-tagging", "--remove-flat",
                         "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})

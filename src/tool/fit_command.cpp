@@ -35,8 +35,8 @@ namespace qmp_cli {
 const char* const fit_usage =
     R"(
 qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--surfaces S.json]
-        [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--surface watertight|uniform]
-        [--feature-angle RADIANS] [--quiet]
+        [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--html FIT.html]
+        [--surface watertight|uniform] [--feature-angle A] [--quiet]
   Partitions INPUT as `qmp partition` does and fits one bicubic B-spline surface through the
   grid of every patch. Watertight (the default): one cubic curve per boundary chain between
   junctions, shared exactly by the surfaces on both sides (T-junctions included), tangent planes
@@ -46,10 +46,15 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
   gaps and normal jumps across it. Prints both; writes only the files asked for (doc/bspline.md):
     --surface KIND       watertight (default) or uniform
     --feature-angle A    watertight: a boundary chain is a feature curve, left sharp, where the
-                         dihedral angle exceeds A radians on most of its edges (default 0.4)
+                         dihedral angle exceeds A on most of its edges, A in (0, pi), radians
+                         or with the unit deg or rad (default 0.4)
     --samples-per-quad K  samples per quad along u and along v for the deviation (default 8)
-    --report FILE        JSON: deviation (max, rms, absolute and relative to the bounding-box
-                         diagonal) overall and per patch
+    --report FILE        JSON (doc/bspline.md): the partition's counts; the fitting; the
+                         deviation (max, rms, absolute and relative to the bounding-box
+                         diagonal) overall and per patch; the continuity across boundaries
+                         (gaps, normal jumps on smooth and feature chains); with --step or
+                         --iges, the CAD summary of each file (solids, shells, faces, edges,
+                         validity, free edges); timings
     --surfaces FILE      JSON: degree, knot vectors and control net of every surface
     --sampled FILE       PLY: the sampled surfaces, coloured by deviation (blue 0 .. red max),
                          per-vertex property `deviation`, per-face property `patch`
@@ -65,7 +70,6 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
     --html FILE          a self-contained HTML page: the sampled surfaces coloured by deviation,
                          switchable with the partitioned mesh (doc/viewer.md)
     --quiet              no summary on standard output
-  Exit status as for `qmp partition`.
 )";
 
 namespace {
@@ -84,6 +88,7 @@ struct Fit_options {
 
 Fit_options parse(const std::vector<std::string>& args, Partition_options& partition) {
   Fit_options o;
+  std::set<std::string> given;  // the fit options, once each
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -91,6 +96,7 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
       return args[++i];
     };
     if (parse_partition_option(args, i, partition)) continue;
+    if (a.rfind("--", 0) == 0 && !given.insert(a).second) throw Usage_error("option " + a + " is given twice");
     if (a == "--report") {
       o.report = value();
     } else if (a == "--surfaces") {
@@ -107,9 +113,11 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
         throw Usage_error("--surface must be watertight or uniform, not " + kind);
       o.watertight = kind == "watertight";
     } else if (a == "--feature-angle") {
-      o.feature_angle = parse_number(a, value());
+      const std::string& text = value();
+      o.feature_angle = parse_angle(a, text, 0, boost::math::constants::pi<double>());
       if (!(o.feature_angle > 0 && o.feature_angle < boost::math::constants::pi<double>()))
-        throw Usage_error("--feature-angle must be in (0, pi) radians");
+        throw Usage_error("option --feature-angle needs an angle strictly between 0 and pi (180deg), not '" + text +
+                          "'");
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
     } else if (a == "--html") {  // the HTML viewer hook
@@ -482,6 +490,9 @@ int run_fit(const std::vector<std::string>& args) {
       } else {
         write_surfaces(path);
         cad[key] = {{"faces", surfaces.size()}, {"shells", 0}, {"ms", ms_since(start)}};
+        if (!o.quiet)
+          summary << target << ": " << surfaces.size()
+                  << " faces, one per patch (uniform: separate faces, no shell, no shared edge)\n";
       }
     });
   };

@@ -8,7 +8,7 @@
 
 namespace qmp_cli {
 
-/// The help text of `qmp fit`, appended to the tool's usage.
+/// The help text of `qmp fit` (`qmp fit --help` adds the partition options and the exit statuses).
 extern const char* const fit_usage;
 
 /// Runs `qmp fit` with the arguments that follow `fit`; returns the exit status.

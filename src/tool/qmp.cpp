@@ -28,6 +28,7 @@
 #include <fstream>
 #include <iostream>
 #include <new>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -46,29 +47,33 @@ namespace {
 using namespace qmp_cli;
 using Json = nlohmann::ordered_json;
 
-const char* const usage_head =
-    R"(qmp: feature-aware partitions of quad meshes from the motorcycle graph
-
-Usage:
-  qmp partition INPUT [partition options] [-o OUT.ply|.off|.obj] [--report REPORT.json|-] [--html VIEW.html]
-                [--layout L.obj] [--quiet]
+const char* const commands_usage =
+    R"(Usage:
+  qmp partition INPUT [partition options] [-o OUT.ply|.off|.obj|.vtu] [--report REPORT.json|-]
+                [--html VIEW.html] [--layout L.obj] [--quiet]
   qmp fit INPUT [partition options] [fit options]      (when built with the B-spline module)
   qmp view INPUT REPORT.json -o VIEW.html
   qmp example NAME -o OUT.off
   qmp --help | --version
-
-qmp partition
-  Reads INPUT (.off, .obj or .ply; a pure quad mesh, manifold, consistently oriented), partitions
-  it into structured patches (grids of quads with no extraordinary vertex inside, T-junctions
-  allowed) whose boundaries follow the feature curves, and prints a summary. Without -o or
-  --report nothing is written. Partition options (--opt=value is --opt value):
+`qmp COMMAND --help` (or `qmp help COMMAND`) prints the options of COMMAND.
 )";
 
-const char* const usage_tail =
-    R"(    -o, --output FILE    the mesh with the patch of every face, in the format of FILE's extension:
+const char* const partition_usage =
+    R"(qmp partition INPUT [partition options] [-o OUT.ply|.off|.obj|.vtu] [--report REPORT.json|-]
+              [--html VIEW.html] [--layout L.obj] [--quiet]
+  Reads INPUT (.off, .obj or .ply; a pure quad mesh, manifold, consistently oriented), partitions
+  it into structured patches (grids of quads with no extraordinary vertex inside, T-junctions
+  allowed) whose boundaries follow the feature curves, and prints a summary. Without an output
+  option nothing is written. Partition options (--opt=value is --opt value):
+)";
+
+const char* const partition_outputs =
+    R"(  Outputs:
+    -o, --output FILE    the mesh with the patch of every face, in the format of FILE's extension:
                          .ply (binary; face properties `patch` (int) and a colour), .off (a
-                         colour per face), .obj (one group `patch_N` per patch); any other is
-                         refused
+                         colour per face), .obj (one group `patch_N` per patch, its faces
+                         together), .vtu (VTK XML for ParaView and meshio: quad cells, cell data
+                         `patch`); any other is refused
     --report FILE        a JSON report: counts, every path, timings, the patch of every face
                          (schema in doc/report.md); `--report -` writes it to standard output,
                          instead of the summary
@@ -77,33 +82,38 @@ const char* const usage_tail =
     --layout FILE        the coarse layout as OBJ: one polygon per patch through its corners and
                          the T-junctions on its sides, in the mesh's coordinates (the report then
                          also lists every patch's grid size and corners under "layout")
-    --quiet              no summary on standard output
-  Outputs: an output that is the input or another output of the same run is refused (exit 2); an
+    --quiet              no summary on standard output (not with --report -)
+  An output that is the input or another output of the same run is refused (exit 2); an
   existing output is replaced, unless it is read-only: as `cp` does, qmp then refuses (exit 4).
   Outputs are checked before the computation, and written only once the whole run has succeeded.
+)";
 
-Exit status (every command):
-  0  success
-  1  unreadable or invalid input (the message names the file and the offending element)
-  2  bad command line: unknown option, bad value, an option that does nothing with the chosen
-     method, an output that is the input or another output
-  3  the computation failed: no valid partition could be made, a fitting system is singular
-  4  an output cannot be written (folder missing or not writable, read-only file, disk full)
-  5  out of memory
-  6  internal error (a CGAL precondition or another bug of qmp: please report it)
-  No output is written, in part or whole, unless the status is 0.
-
-qmp example NAME
+const char* const example_usage =
+    R"(qmp example NAME -o OUT.off
   Writes a built-in example mesh as OFF. NAME is one of:
     bracket   an L-shaped bracket with a hole through its base: sharp feature curves,
               extraordinary vertices of valence 3, 5 and 6, genus 1 (1312 quads)
     torus     a torus grid without any extraordinary vertex: the motorcycle graph alone leaves
               it uncut, qmp cuts it into rectangles (768 quads)
     cylinder  an open cylinder grid without any extraordinary vertex (384 quads)
+  For example:
+    qmp example bracket -o bracket.off
+    qmp partition bracket.off -o bracket_patches.ply --report bracket_report.json
+)";
 
-Example:
-  qmp example bracket -o bracket.off
-  qmp partition bracket.off -o bracket_patches.ply --report bracket_report.json
+const char* const exit_statuses =
+    R"(Exit status (every command):
+  0  success
+  1  unreadable or invalid input (the message names the file and the offending element)
+  2  bad command line: unknown option, bad value, an option that does nothing with the chosen
+     method or given twice, an output that is the input or another output
+  3  the computation failed: no valid partition could be made, a fitting system is singular
+  4  an output cannot be written (folder missing or not writable, read-only file, disk full)
+  5  out of memory
+  6  internal error (a CGAL precondition or another bug of qmp: please report it)
+  128+N  interrupted by signal N (SIGHUP 129, SIGINT 130, SIGTERM 143): the process ends by the
+     signal once it has removed its temporary files
+  No output is written, in part or whole, unless the status is 0.
 )";
 
 // CGAL's messages span several lines; the tool's errors are one line.
@@ -115,11 +125,42 @@ std::string one_line(const std::string& text) {
   return out;
 }
 
-void print_usage(std::ostream& out) {
-  out << usage_head << partition_options_help << usage_tail << view_usage;
+// `qmp --help`: the commands and the exit statuses; `qmp COMMAND --help`: that command's own.
+void print_help(std::ostream& out, const std::string& command) {
+  if (command == "partition") {
+    out << partition_usage << partition_options_help << partition_outputs;
+  } else if (command == "view") {
+    out << (view_usage + 1);  // without its leading blank line
+  } else if (command == "example") {
+    out << example_usage;
 #ifdef QMP_WITH_BSPLINE
-  out << fit_usage;
+  } else if (command == "fit") {
+    out << (fit_usage + 1) << "  Partition options, as for qmp partition:\n" << partition_options_help;
 #endif
+  } else {
+    out << "qmp: feature-aware partitions of quad meshes from the motorcycle graph\n\n" << commands_usage;
+  }
+  out << "\n" << exit_statuses;
+}
+
+bool is_command(const std::string& name) {
+#ifdef QMP_WITH_BSPLINE
+  if (name == "fit") return true;
+#endif
+  return name == "partition" || name == "view" || name == "example";
+}
+
+// The share of the feature edges' weight on paths, or null when the mesh has no feature edge.
+Json coverage_json(const qmp::Feature_coverage& c) { return c.feature_edges > 0 ? Json(c.covered) : Json(); }
+
+// The same for the summary.
+std::string coverage_text(const qmp::Feature_coverage& c, double rho) {
+  std::ostringstream out;
+  if (c.feature_edges > 0)
+    out << "feature coverage " << c.covered;
+  else
+    out << "no feature edge to cover (none sharper than rho = " << rho << ")";
+  return out.str();
 }
 
 Json report_json(const std::string& input, const Partition_options& options, const Partition_outcome& r) {
@@ -152,7 +193,8 @@ Json report_json(const std::string& input, const Partition_options& options, con
   report["cut_paths"] = s.cut_paths;
   report["traced_edges"] = s.traced_edges;
   report["cost"] = r.cost;
-  report["feature_coverage"] = {{"weight", r.coverage.covered},
+  // without any feature edge there is nothing to cover: no share (null) rather than 1 of 0
+  report["feature_coverage"] = {{"weight", coverage_json(r.coverage)},
                                 {"feature_edges", r.coverage.feature_edges},
                                 {"covered_edges", r.coverage.covered_edges},
                                 {"edges", r.feature_edges}};
@@ -162,7 +204,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
                   {"cost", st.cost},
                   {"patches", st.patches},
                   {"t_junctions", st.t_junctions},
-                  {"feature_coverage", st.coverage.covered},
+                  {"feature_coverage", coverage_json(st.coverage)},
                   {"ms", st.ms}};
     if (!st.paths.empty()) {
       Json stage_paths = Json::array();
@@ -232,7 +274,7 @@ void print_summary(const std::string& input, const Partition_options& options, c
             << s.traced_edges << " traced edges\n";
   for (const Stage_result& st : r.stages)
     std::cout << "  stage " << st.name << ": G_W = " << st.cost << ", " << st.patches << " patches, " << st.t_junctions
-              << " T-junctions, feature coverage " << st.coverage.covered << ", " << st.ms << " ms\n";
+              << " T-junctions, " << coverage_text(st.coverage, options.rho) << ", " << st.ms << " ms\n";
   if (options.method == "fc") {
     const Paper_table& t = r.table;
     std::cout << "  feature curves: " << r.feature_curves.size() << "; N_t1/N_s1 " << t.n_t1 << "/" << t.n_s1;
@@ -252,6 +294,7 @@ int run_partition(const std::vector<std::string>& args) {
   std::string input, output, report_file, html_file, layout_file;
   Partition_options options;
   bool quiet = false;
+  std::set<std::string> given;  // the options other than the partition options, once each
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -259,10 +302,12 @@ int run_partition(const std::vector<std::string>& args) {
       return args[++i];
     };
     if (parse_partition_option(args, i, options)) continue;
+    if ((a == "-o" || a.rfind("--", 0) == 0) && !given.insert(a == "-o" ? "--output" : a).second)
+      throw Usage_error("option " + a + " is given twice");
     if (a == "-o" || a == "--output") {
       output = value();
       if (output == "-")
-        throw Usage_error("-o - : the mesh cannot go to standard output; name a .ply, .off or .obj file");
+        throw Usage_error("-o - : the mesh cannot go to standard output; name a .ply, .off, .obj or .vtu file");
     } else if (a == "--report") {
       report_file = value();
     } else if (a == "--html") {
@@ -280,6 +325,8 @@ int run_partition(const std::vector<std::string>& args) {
     }
   }
   if (input.empty()) throw Usage_error("qmp partition needs an input file");
+  if (quiet && report_file == "-")
+    throw Usage_error("option --quiet does nothing with --report -, which prints the report instead of the summary");
   options.check();
   const Mesh_format format = output.empty() ? Mesh_format::ply : mesh_format(output);
   check_outputs(input, {output, report_file, html_file, layout_file});
@@ -380,32 +427,43 @@ void keep_freed_memory_for_reuse() {
 
 int main(int argc, char** argv) {
   keep_freed_memory_for_reuse();
+  remove_temporaries_on_signals();
   std::vector<std::string> args = split_option_values(std::vector<std::string>(argv + 1, argv + argc));
+  std::string command;  // for the hint after a usage error
   try {
     if (args.empty()) {
-      print_usage(std::cerr);
+      std::cerr << commands_usage;
       return exit_usage_error;
     }
-    for (const std::string& a : args)
-      if (a == "--help" || a == "-h" || (a == "help" && &a == &args.front())) {
-        print_usage(std::cout);
-        return 0;
-      }
+    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      const std::string topic = args.size() > 1 && args[0] == "help" ? args[1] : "";
+      if (!topic.empty() && !is_command(topic)) throw Usage_error("unknown command '" + topic + "'");
+      print_help(std::cout, topic);
+      return 0;
+    }
     if (args[0] == "--version") {
       std::cout << "qmp " << QMP_VERSION << "\n";
       return 0;
     }
-    const std::string command = args[0];
+    if (!is_command(args[0])) throw Usage_error("unknown command '" + args[0] + "'");
+    command = args[0];
     args.erase(args.begin());
+    for (const std::string& a : args)
+      if (a == "--help" || a == "-h") {
+        print_help(std::cout, command);
+        return 0;
+      }
     if (command == "partition") return run_partition(args);
     if (command == "example") return run_example(args);
     if (command == "view") return run_view(args);
 #ifdef QMP_WITH_BSPLINE
     if (command == "fit") return run_fit(args);
 #endif
-    throw Usage_error("unknown command '" + command + "'");
+    throw std::logic_error("the command " + command + " has no runner");
   } catch (const Usage_error& e) {
-    std::cerr << "qmp: " << e.what() << "\n(qmp --help shows the usage)\n";
+    std::cerr << "qmp: " << e.what() << "\n("
+              << (command.empty() ? "qmp --help shows the commands" : "qmp " + command + " --help shows its options")
+              << ")\n";
     return exit_usage_error;
   } catch (const qmp::Invalid_mesh_error& e) {
     std::cerr << "qmp: error: " << e.what() << "\n";

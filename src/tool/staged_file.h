@@ -2,6 +2,7 @@
 #ifndef QMP_CLI_STAGED_FILE_H
 #define QMP_CLI_STAGED_FILE_H
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -14,7 +15,9 @@ struct Output_error : std::runtime_error {
 
 /// Writes through a temporary file next to the target (same folder, so that the rename is atomic);
 /// `commit()` renames it into place, and an uncommitted file is removed, so that a failing run
-/// leaves nothing partial. \throws Output_error from commit().
+/// leaves nothing partial. The temporary is also listed for remove_temporaries_on_signals().
+/// \throws Output_error from the constructor (more than 64 outputs at once, a path longer than
+/// PATH_MAX) and from commit().
 class Staged_file {
  public:
   explicit Staged_file(std::string target);
@@ -27,8 +30,16 @@ class Staged_file {
 
  private:
   std::string target_, temporary_;
+  std::size_t slot_;  // in the list of temporaries the signal handler removes
   bool done_ = false;
 };
+
+/// Installs handlers of SIGINT, SIGTERM and SIGHUP that remove the temporary file of every
+/// Staged_file not yet committed and then end the process by the same signal, whose default action
+/// they restore (a shell then reports the status 128 + the signal's number: 130, 143, 129). A
+/// signal ignored when the program started (`nohup`) stays ignored. Call it once, at the start of
+/// main(); the handlers call unlink() and raise() only (async-signal-safe).
+void remove_temporaries_on_signals();
 
 }  // namespace qmp_cli
 
