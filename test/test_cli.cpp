@@ -610,6 +610,10 @@ TEST(Cli, EveryAngleOptionTakesRadiansOrAUnit) {
   EXPECT_EQ(fit_degrees.status, 2);
   EXPECT_NE(fit_degrees.err.find("surely in degrees; write 23deg"), std::string::npos) << fit_degrees.err;
   EXPECT_EQ(run_qmp("fit " + off + " --quiet --feature-angle 180deg").status, 2);
+  // and a partition option that does nothing in qmp fit
+  const Cli_run stages = run_qmp("fit " + off + " --quiet --stages");
+  EXPECT_EQ(stages.status, 2) << "the fit report has no stages: --stages only feeds the page";
+  EXPECT_NE(stages.err.find("option --stages"), std::string::npos) << stages.err;
 }
 
 // `qmp COMMAND --help` prints that command's own help; `qmp` alone a short usage.

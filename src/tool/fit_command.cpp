@@ -133,6 +133,8 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
     }
   }
   if (o.input.empty()) throw Usage_error("qmp fit needs an input file");
+  if (std::find(partition.given.begin(), partition.given.end(), "--stages") != partition.given.end() && o.html.empty())
+    throw Usage_error("option --stages adds the stages before the method to the page, and needs --html here");
 #ifndef QMP_WITH_OCCT
   if (!o.step.empty() || !o.iges.empty())
     throw Usage_error("--step and --iges need OpenCASCADE, and this qmp was built without it");
