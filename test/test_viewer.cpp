@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -65,8 +66,48 @@ TEST(Viewer, PartitionPageRendersThePatches) {
   expect_rendered(r, "removal", fc["patches"].get<std::size_t>(), fc["t_junctions"].get<long>());
   EXPECT_EQ(r.status.value("extraordinary", -1L), fc["mesh"]["extraordinary_vertices"].get<long>());
   // Without --stages the stage fc (before removal) holds no paths: its numbers are listed, not
-  // selectable.
+  // selectable, and the page says what would show it.
   EXPECT_NE(r.dom.find("<tr class=\"nogeometry\""), std::string::npos);
+  EXPECT_NE(r.dom.find("run with --stages to show every stage"), std::string::npos);
+  // one line per edge: the feature curves of the bracket all lie on paths, which draw them
+  EXPECT_EQ(r.status.value("edges_drawn_twice", -1), 0) << r.status.dump();
+  EXPECT_GT(r.status["edges_left_to_higher_layers"].value("features", 0), 0) << r.status.dump();
+  // no patch colour near the path costs' yellow to red
+  EXPECT_EQ(r.status.value("patch_colours_near_costs", -1), 0) << r.status.dump();
+}
+
+// The default view frames the model and looks at it three-quarter: on the bracket and on the
+// paper's meshes (when ../shared is there), at 1400 x 900, the model covers at least half the
+// canvas, the view is 30 to 75 degrees from each of the model's principal axes (never along one
+// nor across it: no face-on or edge-on view); hovering 2 pixels beside the 20 longest paths in sight picks at least 18
+// of them.
+TEST(Viewer, FramesTheModelAndPicksItsPaths) {
+  const auto d = scratch();
+  const auto off = d / "bracket.off";
+  ASSERT_EQ(run_qmp("example bracket -o " + off.string()), 0);
+  std::vector<std::filesystem::path> meshes{off};
+  const auto shared = qmp_test::shared_meshes();
+  if (!shared.empty())
+    for (const char* m : {"paper/rockerarm.obj", "paper/fandisk.off", "paper/drillhole.off", "paper/botijo.obj"})
+      meshes.push_back(shared / m);
+  for (const auto& mesh : meshes) {
+    SCOPED_TRACE(mesh.string());
+    const auto page = d / (mesh.stem().string() + "-framed.html");
+    ASSERT_EQ(run_qmp("partition " + mesh.string() + " --html " + page.string()), 0) << slurp(d / "qmp.err");
+    const Page_run r = open_page(page, "selftest", "1400,900");
+    SKIP_WITHOUT_CHROMIUM(r);
+    ASSERT_TRUE(r.status.is_object()) << r.log;
+    EXPECT_EQ(r.status.value("status", ""), "ok") << r.status.dump();
+    EXPECT_GE(r.status.value("foreground", 0.0), 0.5) << r.status.dump();
+    ASSERT_TRUE(r.status["view_axis_angles"].is_array()) << r.status.dump();
+    for (const Json& angle : r.status["view_axis_angles"]) {
+      EXPECT_GE(angle.get<double>(), 30) << r.status.dump();
+      EXPECT_LE(angle.get<double>(), 75) << r.status.dump();
+    }
+    EXPECT_EQ(r.status.value("pick_tested", 0), 20) << r.status.dump();
+    EXPECT_GE(r.status.value("pick_hits", 0), 18) << r.status.dump();
+    EXPECT_EQ(r.status.value("edges_drawn_twice", -1), 0) << r.status.dump();
+  }
 }
 
 // A report with the paths of every stage (--stages): the stage switch shows each of them, with its
@@ -190,4 +231,27 @@ TEST(Viewer, FitPageShowsTheDeviation) {
   EXPECT_GT(r.status.value("foreground", 0.0), 0.05) << r.status.dump();
   EXPECT_NE(r.dom.find("<h2>Deviation</h2>"), std::string::npos);  // the legend
   EXPECT_NE(r.dom.find("% of diag.</span>"), std::string::npos);
+  EXPECT_EQ(r.status.value("fit_colour", ""), "deviation");
+  EXPECT_LT(r.status.value("zebra_dark", 1.0), 0.01) << r.status.dump();
+
+  // reflection lines: black and white stripes over the (curved) surfaces of the torus
+  const auto torus = d / "torus.off", torus_page = d / "torus.html";
+  ASSERT_EQ(run_qmp("example torus -o " + torus.string()), 0);
+  ASSERT_EQ(run_qmp("fit " + torus.string() + " --samples-per-quad 2 --html " + torus_page.string()), 0)
+      << slurp(d / "qmp.err");
+  const Page_run zebra = open_page(torus_page, "selftest&zebra=12");
+  ASSERT_TRUE(zebra.status.is_object()) << zebra.log;
+  EXPECT_EQ(zebra.status.value("status", ""), "ok") << zebra.status.dump();
+  EXPECT_EQ(zebra.status.value("fit_colour", ""), "zebra");
+  EXPECT_GT(zebra.status.value("zebra_dark", 0.0), 0.1) << zebra.status.dump();
+  EXPECT_GT(zebra.status.value("zebra_light", 0.0), 0.1) << zebra.status.dump();
+
+  // a lattice thinned for the page says which samples it shows, in English
+  const auto dense = d / "dense.html";
+  ASSERT_EQ(run_qmp("fit " + off.string() + " --method pf --samples-per-quad 16 --html " + dense.string()), 0)
+      << slurp(d / "qmp.err");
+  const Page_run thinned = open_page(dense, "selftest");
+  ASSERT_TRUE(thinned.status.is_object()) << thinned.log;
+  EXPECT_NE(thinned.dom.find("every 2nd sample along u and v shown"), std::string::npos);
+  EXPECT_LE(thinned.status.value("fit_points", 1L << 30), 130000) << thinned.status.dump();
 }

@@ -41,8 +41,10 @@ struct Page_run {
   Json status;  // #qmp-status, or null
 };
 
-// Opens `page` (with the address fragment `fragment`) headless and returns the dumped DOM.
-inline Page_run open_page(const std::filesystem::path& page, const std::string& fragment) {
+// Opens `page` (with the address fragment `fragment`) headless in a window of `window` ("W,H")
+// pixels and returns the dumped DOM.
+inline Page_run open_page(const std::filesystem::path& page, const std::string& fragment,
+                          const std::string& window = "800,560") {
   Page_run r;
   const std::string browser = chromium();
   if (browser.empty()) return r;
@@ -53,8 +55,8 @@ inline Page_run open_page(const std::filesystem::path& page, const std::string& 
       " --headless --no-sandbox --disable-gpu --use-gl=swiftshader --enable-unsafe-swiftshader"
       " --disable-quic --no-first-run --disable-background-networking --disable-component-update"
       " --disable-sync --user-data-dir=" +
-      profile.string() +
-      " --enable-logging=stderr --v=0 --window-size=800,560 --virtual-time-budget=3000"
+      profile.string() + " --enable-logging=stderr --v=0 --window-size=" + window +
+      " --virtual-time-budget=3000"
       " --dump-dom 'file://" +
       page.string() + "#" + fragment + "' >" + (d / "dom.html").string() + " 2>" + (d / "chromium.log").string();
   run_status(command);

@@ -75,8 +75,6 @@ std::string base64(const void* data, std::size_t size) {
 }
 
 // Typed arrays for the page (x86-64 and AArch64 are little-endian, as the page's typed arrays).
-Json f32_array(const std::vector<float>& v) { return {{"type", "f32"}, {"data", base64(v.data(), v.size() * 4)}}; }
-
 // Unsigned integers in the narrowest of 8, 16 and 32 bits that holds them all.
 Json uint_array(const std::vector<std::uint32_t>& v) {
   const std::uint32_t max = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
@@ -91,8 +89,32 @@ Json uint_array(const std::vector<std::uint32_t>& v) {
   return {{"type", "u32"}, {"data", base64(v.data(), v.size() * 4)}};
 }
 
+// Points (x, y, z, x, y, z, ...) quantized to 16 bits a coordinate over their bounding box, which
+// the page decodes as origin + q * step: half the bytes of floats, and a step of 1/65535 of the
+// box, far below a pixel at any zoom that shows the whole model.
+Json q16_points(const std::vector<double>& xyz) {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    const int k = static_cast<int>(i % 3);
+    if (i < 3 || xyz[i] < lo[k]) lo[k] = xyz[i];
+    if (i < 3 || xyz[i] > hi[k]) hi[k] = xyz[i];
+  }
+  double step[3];
+  for (int k = 0; k < 3; ++k) step[k] = (hi[k] - lo[k]) / 65535;
+  std::vector<std::uint16_t> q(xyz.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    const int k = static_cast<int>(i % 3);
+    const double t = step[k] > 0 ? std::round((xyz[i] - lo[k]) / step[k]) : 0;
+    q[i] = static_cast<std::uint16_t>(std::min(std::max(t, 0.0), 65535.0));
+  }
+  return {{"type", "q16"},
+          {"origin", {lo[0], lo[1], lo[2]}},
+          {"step", {step[0], step[1], step[2]}},
+          {"data", base64(q.data(), q.size() * 2)}};
+}
+
 struct Mesh_arrays {
-  std::vector<float> positions;        // 3 per vertex
+  std::vector<double> positions;       // 3 per vertex
   std::vector<std::uint32_t> quads;    // 4 per face
   std::vector<bool> border;            // by vertex
   std::vector<std::uint32_t> valence;  // by vertex
@@ -105,7 +127,7 @@ Mesh_arrays mesh_arrays(const Mesh& mesh) {
   a.valence.assign(mesh.number_of_vertices(), 0);
   for (Mesh::Vertex_index v : vertices(mesh)) {
     const auto& p = mesh.point(v);
-    for (int k = 0; k < 3; ++k) a.positions.push_back(static_cast<float>(p[k]));
+    for (int k = 0; k < 3; ++k) a.positions.push_back(CGAL::to_double(p[k]));
     a.border[v] = mesh.is_border(v);
     a.valence[v] = static_cast<std::uint32_t>(mesh.degree(v));
   }
@@ -149,7 +171,7 @@ double polyline_length(const Mesh_arrays& a, const std::vector<std::uint32_t>& v
   for (std::size_t i = 1; i < vs.size(); ++i) {
     double s = 0;
     for (int k = 0; k < 3; ++k) {
-      const double d = double(a.positions[3 * vs[i] + k]) - a.positions[3 * vs[i - 1] + k];
+      const double d = a.positions[3 * vs[i] + k] - a.positions[3 * vs[i - 1] + k];
       s += d * d;
     }
     length += std::sqrt(s);
@@ -243,7 +265,7 @@ Json stage_geometry(const Mesh_arrays& a, const Json& paths, const Json& face_pa
 Json mesh_json(const Mesh_arrays& a) {
   return {{"vertices", a.valence.size()},
           {"faces", a.quads.size() / 4},
-          {"positions", f32_array(a.positions)},
+          {"positions", q16_points(a.positions)},
           {"quads", uint_array(a.quads)},
           {"extraordinary", uint_array(extraordinary_vertices(a))}};
 }
@@ -391,13 +413,25 @@ nlohmann::ordered_json view_report(const std::string& input, const std::string& 
                      {"cost", i < r.path_costs.size() ? r.path_costs[i] : 0.0}});
   report["paths"] = std::move(paths);
   Json stages = Json::array();
-  for (const Stage_result& s : r.stages)
-    stages.push_back({{"name", s.name},
-                      {"cost", s.cost},
-                      {"patches", s.patches},
-                      {"t_junctions", s.t_junctions},
-                      {"feature_coverage", s.coverage.covered},
-                      {"ms", s.ms}});
+  for (const Stage_result& s : r.stages) {
+    Json stage = {{"name", s.name},
+                  {"cost", s.cost},
+                  {"patches", s.patches},
+                  {"t_junctions", s.t_junctions},
+                  {"feature_coverage", s.coverage.covered},
+                  {"ms", s.ms}};
+    if (!s.paths.empty() && !s.face_patch.empty()) {  // with --stages: the stage can be shown
+      Json stage_paths = Json::array();
+      for (const qmp::Path_snapshot& p : s.paths)
+        stage_paths.push_back({{"vertices", p.vertices},
+                               {"kind", qmp::to_string(p.kind)},
+                               {"end", qmp::to_string(p.end)},
+                               {"cost", p.cost}});
+      stage["paths"] = std::move(stage_paths);
+      stage["face_patch"] = s.face_patch;
+    }
+    stages.push_back(std::move(stage));
+  }
   report["stages"] = std::move(stages);
   Json curves = Json::array();
   for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
@@ -465,42 +499,82 @@ int run_view(const std::vector<std::string>& args) {
 }
 
 #ifdef QMP_WITH_BSPLINE
+namespace {
+
+// The sample lattices thinned for the page to at most about this many points: a few per pixel of
+// a full-screen view, so that the page of a 100k-quad mesh stays within 10 MB and is drawn in
+// seconds even by a software renderer.
+constexpr double fit_display_points = 120000;
+
+// A unit normal in two 16-bit numbers (the octahedral map: the normal divided by its L1 norm,
+// the lower half folded over the upper), decoded by the page; the error is about 0.003 degree,
+// well below what reflection lines (the zebra mode) show.
+void push_octahedral(const qmp::bspline::Point_3& n, std::vector<std::uint16_t>& out) {
+  const double l1 = std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2]);
+  double x = l1 > 0 ? n[0] / l1 : 0, y = l1 > 0 ? n[1] / l1 : 0;
+  if (l1 > 0 && n[2] < 0) {
+    const double fx = (1 - std::abs(y)) * (x >= 0 ? 1 : -1), fy = (1 - std::abs(x)) * (y >= 0 ? 1 : -1);
+    x = fx;
+    y = fy;
+  }
+  for (double c : {x, y}) out.push_back(static_cast<std::uint16_t>(std::lround((c * 0.5 + 0.5) * 65535)));
+}
+
+// The normal of the sampled surface at lattice sample (u, v), from the neighbouring samples of the
+// whole lattice (central differences, one-sided on the border): the surfaces' own normals to the
+// sampling's accuracy, each patch's own on its border, so that a jump across a join shows. Where
+// the lattice collapses (a degenerate corner), the normal of the next sample inwards.
+qmp::bspline::Point_3 lattice_normal(const qmp::bspline::Surface_samples& s, int u, int v) {
+  for (int inward = 0; inward < 3; ++inward) {
+    const int uu = std::min(std::max(u + (u == 0 ? inward : -inward), 0), s.columns - 1);
+    const int vv = std::min(std::max(v + (v == 0 ? inward : -inward), 0), s.rows - 1);
+    auto at = [&s](int i, int j) { return s.points[static_cast<std::size_t>(j) * s.columns + i]; };
+    const int u0 = std::max(uu - 1, 0), u1 = std::min(uu + 1, s.columns - 1);
+    const int v0 = std::max(vv - 1, 0), v1 = std::min(vv + 1, s.rows - 1);
+    const qmp::bspline::Point_3 du = at(u1, vv) - at(u0, vv), dv = at(uu, v1) - at(uu, v0);
+    const qmp::bspline::Point_3 n(du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                                  du[0] * dv[1] - du[1] * dv[0]);
+    if (n.norm() > 1e-12 * du.norm() * dv.norm() && n.norm() > 0) return n;
+  }
+  return qmp::bspline::Point_3(0, 0, 0);
+}
+
+}  // namespace
+
 void write_fit_html(std::ostream& out, const std::string& input, const std::string& method, const Partition_outcome& r,
                     const qmp::bspline::Deviation_report& d) {
   const Mesh_arrays a = mesh_arrays(r.mesh);
   Json data = partition_data(r.mesh, a, view_report(input, method, r));
   data["kind"] = "fit";
-  // Thin the lattices to about two million points: every k-th sample, the last row and column kept.
+  // Thin the lattices: every k-th sample, the last row and column kept.
   std::size_t total = 0;
   for (const auto& s : d.surface_samples) total += s.points.size();
   if (total == 0 && d.samples > 0) throw std::logic_error("write_fit_html needs the samples (keep_samples(true))");
-  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(total) / 2.0e6))));
-  std::vector<float> positions, deviation;
-  std::vector<std::uint32_t> quads, patch;
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(total) / fit_display_points))));
+  std::vector<double> positions;
+  std::vector<std::uint16_t> normals;
+  std::vector<std::uint8_t> deviation;  // 0 .. 255 = 0 .. max
+  std::vector<std::uint32_t> lattices;  // columns and rows of each thinned lattice: the page makes its quads
   for (const auto& s : d.surface_samples) {
     std::vector<int> us, vs;
     for (int u = 0; u < s.columns; u += stride) us.push_back(u);
     if (us.back() != s.columns - 1) us.push_back(s.columns - 1);
     for (int v = 0; v < s.rows; v += stride) vs.push_back(v);
     if (vs.back() != s.rows - 1) vs.push_back(s.rows - 1);
-    const std::uint32_t base = static_cast<std::uint32_t>(deviation.size());
     for (int v : vs)
       for (int u : us) {
         const std::size_t i = static_cast<std::size_t>(v) * s.columns + u;
-        for (int k = 0; k < 3; ++k) positions.push_back(static_cast<float>(s.points[i][k]));
-        deviation.push_back(static_cast<float>(s.distances[i]));
+        for (int k = 0; k < 3; ++k) positions.push_back(s.points[i][k]);
+        push_octahedral(lattice_normal(s, u, v), normals);
+        deviation.push_back(
+            d.max > 0 ? static_cast<std::uint8_t>(std::lround(255 * std::min(s.distances[i] / d.max, 1.0))) : 0);
       }
-    const std::uint32_t nu = static_cast<std::uint32_t>(us.size());
-    for (std::uint32_t j = 0; j + 1 < vs.size(); ++j)
-      for (std::uint32_t i = 0; i + 1 < nu; ++i) {
-        const std::uint32_t c = base + j * nu + i;
-        quads.insert(quads.end(), {c, c + 1, c + 1 + nu, c + nu});
-        patch.push_back(static_cast<std::uint32_t>(s.patch));
-      }
+    lattices.insert(lattices.end(), {static_cast<std::uint32_t>(us.size()), static_cast<std::uint32_t>(vs.size())});
   }
-  data["fit"] = {{"positions", f32_array(positions)},
-                 {"quads", uint_array(quads)},
-                 {"deviation", f32_array(deviation)},
+  data["fit"] = {{"positions", q16_points(positions)},
+                 {"normals", {{"type", "oct16"}, {"data", base64(normals.data(), normals.size() * 2)}}},
+                 {"deviation", {{"type", "u8"}, {"data", base64(deviation.data(), deviation.size())}}},
+                 {"lattices", uint_array(lattices)},
                  {"max", d.max},
                  {"rms", d.rms},
                  {"max_relative", d.max_relative},
