@@ -2,6 +2,7 @@
 # Makes the figures of doc/figures/ from screenshots of the tool's HTML viewer (doc/viewer.md):
 #   <mesh>_stages.png     the stages side by side, as the paper's Fig. 9: mcg, sc, pf, fc, fc + removal
 #   <mesh>_deviation.png  the B-spline surfaces of `qmp fit` coloured by their deviation from the mesh
+#   <mesh>_zebra.png      the same surfaces in reflection lines (the page's zebra mode)
 #   <mesh>_coverage.png   partitions with several feature settings, the feature edges they miss in purple
 # Usage: doc/figures/make_figures.sh [BUILD_DIR [FIGURE...]]   (default: build, every figure; run
 # from anywhere). FIGURE is a file name without .png (rockerarm_stages, casting_coverage, ...).
@@ -107,14 +108,15 @@ coverage() {
   row "$out/${name}_coverage.png" "${tiles[@]}"
 }
 
-# deviation NAME MESH VIEW [fit options]: the page of `qmp fit --html`, its panel with the legend.
+# deviation NAME MESH VIEW FIGURE OPTIONS [fit options]: the page of `qmp fit --html` with the
+# address options OPTIONS, its panel with the legend, as NAME_FIGURE.png.
 deviation() {
-  local name=$1 mesh=$2 view=$3
-  shift 3
-  "$qmp" fit "$mesh" "$@" --html "$tmp/$name-fit.html" --quiet
-  shot "$tmp/$name-fit.html#view=$view" "$tmp/$name-fit.png" 1100,700
-  convert "$tmp/$name-fit.png" -colors 256 -strip "PNG8:$out/${name}_deviation.png"
-  echo "wrote $out/${name}_deviation.png ($(stat -c %s "$out/${name}_deviation.png") bytes)"
+  local name=$1 mesh=$2 view=$3 figure=$4 options=$5
+  shift 5
+  [ -s "$tmp/$name-fit.html" ] || "$qmp" fit "$mesh" "$@" --html "$tmp/$name-fit.html" --quiet
+  shot "$tmp/$name-fit.html#view=$view$options" "$tmp/$name-$figure.png" 1100,700
+  convert "$tmp/$name-$figure.png" -colors 256 -strip "PNG8:$out/${name}_$figure.png"
+  echo "wrote $out/${name}_$figure.png ($(stat -c %s "$out/${name}_$figure.png") bytes)"
 }
 
 settings=("default" "" "no smoothness" "--no-smoothness"
@@ -123,7 +125,8 @@ settings=("default" "" "no smoothness" "--no-smoothness"
 if wants rockerarm_stages; then stages rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6; fi
 if wants fandisk_stages; then stages fandisk "$meshes/paper/fandisk.off" -1,0.6,1.4; fi
 if wants bunny_stages; then stages bunny "$meshes/organic/bunny.obj" 0.3,0.25,1 --epsilon 0.2; fi
-if wants rockerarm_deviation; then deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 --method fc --samples-per-quad 4; fi
+if wants rockerarm_deviation; then deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 deviation "" --method fc --samples-per-quad 4; fi
+if wants rockerarm_zebra; then deviation rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 zebra "&zebra=16" --method fc --samples-per-quad 4; fi
 if wants casting_coverage; then coverage casting "$meshes/cad/casting.obj" 0.2,1,0.9 "${settings[@]}"; fi
 if wants rockerarm_coverage; then coverage rockerarm "$meshes/paper/rockerarm.obj" 1,0.8,1.6 "${settings[@]}"; fi
 if wants drillhole_coverage; then coverage drillhole "$meshes/paper/drillhole.off" 1,0.8,1.6 "${settings[@]}"; fi

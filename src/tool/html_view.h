@@ -54,9 +54,10 @@ int run_view(const std::vector<std::string>& args);
 #ifdef QMP_WITH_BSPLINE
 /// Writes the page of `qmp fit`: the sampled surfaces of `deviation` (which must hold its samples,
 /// `keep_samples(true)`) coloured by deviation, blue 0 .. red max, with a legend in absolute units
-/// and relative to the bounding-box diagonal, switchable with the partitioned mesh of `r`. Large
-/// sample lattices are thinned (every k-th sample along u and v, borders kept) to about two
-/// million points; the colour scale and the legend use the maximum over all samples.
+/// and relative to the bounding-box diagonal, or in reflection lines (from the samples' normals),
+/// switchable with the partitioned mesh of `r`. Large sample lattices are thinned (every k-th
+/// sample along u and v, borders kept) to about 120,000 points; the colour scale and the legend use
+/// the maximum over all samples, the normals the whole lattice.
 void write_fit_html(std::ostream& out, const std::string& input, const std::string& method, const Partition_outcome& r,
                     const qmp::bspline::Deviation_report& deviation);
 #endif
