@@ -17,6 +17,7 @@
 
 #ifdef QMP_WITH_BSPLINE
 #include <qmp/bspline/deviation.h>
+#include <qmp/bspline/face_creases.h>
 #include <qmp/bspline/fit_patches.h>
 #include <qmp/bspline/fit_watertight.h>
 #include <boost/property_map/function_property_map.hpp>
@@ -491,6 +492,8 @@ Json continuity_json(const qmp::bspline::Continuity_report& c) {
           {"max_normal_jump_smooth_interior", c.max_normal_jump_smooth_interior},
           {"max_normal_jump_smooth_at_vertices", c.max_normal_jump_smooth_at_vertices},
           {"mean_normal_jump_smooth", c.mean_normal_jump_smooth},
+          {"p99_normal_jump_smooth", c.p99_normal_jump_smooth},
+          {"share_smooth_under_0.1_degree", c.share_smooth_under_tenth_degree},
           {"max_normal_jump_feature", c.max_normal_jump_feature},
           {"mean_normal_jump_feature", c.mean_normal_jump_feature},
           {"smooth_chains", c.smooth_chains},
@@ -536,6 +539,10 @@ Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o, 
     const double ms = now_ms() - t0;
     Json w = {{"max_relative", d.max_relative}, {"rms_relative", d.rms_relative}, {"ms", ms}};
     w["continuity"] = continuity_json(qmp::bspline::measure_continuity(model, d.bbox_diagonal));
+    const qmp::bspline::Face_crease_report creases = qmp::bspline::measure_face_creases(model.patches);
+    w["continuity"]["face_crease_lines"] = creases.lines;
+    w["continuity"]["face_crease_lines_over_1_degree"] = creases.lines_over_one_degree;
+    w["continuity"]["max_face_crease"] = creases.max_normal_jump;
     out["watertight"] = std::move(w);
   } catch (const std::exception& e) {
     out["watertight"] = {{"error", e.what()}};

@@ -6,9 +6,11 @@
 #include <qmp/IO/read_quad_mesh.h>
 #include <qmp/IO/write_layout.h>
 #include <qmp/Motorcycle_graph.h>
+#include <qmp/bspline/face_creases.h>
 #include <qmp/bspline/fit_patches.h>
 #include <qmp/bspline/fit_watertight.h>
 #include <qmp/generators.h>
+#include <qmp/inverted_quads.h>
 #include <qmp/partition_layout.h>
 #include <qmp/partition_quad_mesh.h>
 #include <qmp/speed_control.h>
@@ -192,6 +194,74 @@ Read_back read_step(const std::string& file) {
   return analyse(reader.OneShape());
 }
 
+// What `measure_STEP_joins()` must find on the file of `model`, computed on the model itself: the
+// normal jump at 17 points of each inner chain (ends included, the chain's parameters as the edge's),
+// a join whose median is over 20 degrees a feature, the smooth joins' max, mean and count.
+struct Expected_joins {
+  std::size_t smooth = 0, feature = 0;
+  double max = 0, mean = 0;
+};
+
+Expected_joins expected_joins(const qmp::bspline::Watertight_model& model) {
+  std::vector<std::vector<std::pair<std::size_t, int>>> sides(model.chains.size());
+  std::vector<std::vector<qmp::bspline::Model_side_piece>> pieces(model.chains.size());
+  for (std::size_t p = 0; p < model.patches.size(); ++p)
+    for (int side = 0; side < 4; ++side)
+      for (const auto& piece : model.patches[p].sides[side]) {
+        sides[piece.chain].emplace_back(p, side);
+        pieces[piece.chain].push_back(piece);
+      }
+  Expected_joins e;
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    if (sides[c].size() != 2) continue;
+    const double edges = static_cast<double>(model.chains[c].vertices.size() - 1);
+    std::vector<double> a;
+    for (int k = 0; k <= 16; ++k) {
+      Point_3 n[2];
+      for (int i = 0; i < 2; ++i) {
+        const auto& s = model.patches[sides[c][i].first].surface;
+        const auto uv = qmp::bspline::side_parameters(s, sides[c][i].second, pieces[c][i], k * edges / 16, edges);
+        const auto d = s.evaluate(uv[0], uv[1], 1);
+        n[i] = d.du.cross(d.dv);
+      }
+      if (n[0].norm() > 0 && n[1].norm() > 0)
+        a.push_back(std::atan2(n[0].cross(n[1]).norm(), n[0].dot(n[1])) * 57.295779513082321);
+    }
+    if (a.empty()) continue;
+    std::vector<double> sorted = a;
+    std::nth_element(sorted.begin(), sorted.begin() + (sorted.size() - 1) / 2, sorted.end());
+    if (sorted[(sorted.size() - 1) / 2] > 20) {
+      ++e.feature;
+      continue;
+    }
+    ++e.smooth;
+    for (double x : a) {
+      e.max = std::max(e.max, x);
+      sum += x;
+      ++count;
+    }
+  }
+  if (count > 0) e.mean = sum / count;
+  return e;
+}
+
+// Reads the joins of `file` back (`measure_STEP_joins`) and compares them with the model's own.
+void check_joins_read_back(const qmp::bspline::Watertight_model& model, const std::string& file) {
+  const qmp::bspline::Step_joins_report r = qmp::bspline::measure_STEP_joins(file);
+  const Expected_joins e = expected_joins(model);
+  EXPECT_EQ(r.faces, model.patches.size());
+  EXPECT_EQ(r.smooth_joins, e.smooth);
+  EXPECT_EQ(r.feature_joins, e.feature);
+  EXPECT_NEAR(r.max, e.max, 1e-6);
+  EXPECT_NEAR(r.mean, e.mean, 1e-6);
+  EXPECT_LE(r.p99, r.max);
+  // The multiple-knot lines inside the faces: the same lines (their jumps, sampled through
+  // `LocalD1`, are not compared: they differ from the model's own evaluation).
+  EXPECT_EQ(r.crease_lines, qmp::bspline::measure_face_creases(model.patches).lines);
+}
+
 Read_back read_iges(const std::string& file) {
   IGESControl_Reader reader;
   if (reader.ReadFile(file.c_str()) != IFSelect_RetDone) return {};
@@ -216,6 +286,12 @@ void check_model_file_round_trip(const Mesh& m, const qmp::bspline::Watertight_m
   EXPECT_EQ(written.free_edges, border_chains);
   const Read_back r = read_step(s("model.step"));
   EXPECT_TRUE(r.valid) << "BRepCheck_Analyzer on the STEP file read back";
+  check_joins_read_back(model, s("model.step"));
+  // The product and the faces are named after the model (the file's stem) and the patches.
+  const std::string text = slurp(s("model.step"));
+  EXPECT_NE(text.find("PRODUCT('model'"), std::string::npos);
+  for (const auto& p : model.patches)
+    EXPECT_NE(text.find("ADVANCED_FACE('model patch " + std::to_string(p.patch) + "'"), std::string::npos);
   EXPECT_EQ(r.faces, model.patches.size());
   EXPECT_EQ(r.free_edges, border_chains) << "free edges only on the mesh border";
   if (closed) {
@@ -516,4 +592,34 @@ TEST(CadCli, LayoutOptionAndReportFieldsAndFitSurfaceKind) {
   std::ifstream uin(s("u.json"));
   const nlohmann::json u = nlohmann::json::parse(uin);
   EXPECT_GT(u["continuity"]["max_gap_relative"].get<double>(), 1e-6);
+}
+
+// Inverted quads: none on a generated mesh; on anchor_qf (a QuadriFlow remesh that folds quads at
+// thin features) every face found points against all its neighbours, checked here in doubles.
+TEST(CadInvertedQuads, FoundExactlyWhereANormalOpposesAllNeighbours) {
+  Mesh bracket;
+  qmp::make_bracket(bracket);
+  EXPECT_TRUE(qmp::find_inverted_quads(bracket).empty());
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  Mesh m;
+  qmp::IO::read_quad_mesh((dir / "cad/anchor_qf.obj").string(), m);
+  auto normal = [&m](Mesh::Face_index f) {
+    std::vector<Point_3> p;
+    for (Mesh::Vertex_index v : vertices_around_face(m.halfedge(f), m)) p.push_back(at(m, v));
+    return Point_3((p[2] - p[0]).cross(p[3] - p[1]));
+  };
+  const auto inverted = qmp::find_inverted_quads(m);
+  EXPECT_GT(inverted.size(), 0u);
+  std::size_t expected = 0;
+  for (Mesh::Face_index f : faces(m)) {
+    bool against_all = true;
+    for (Mesh::Halfedge_index h : halfedges_around_face(m.halfedge(f), m))
+      against_all = against_all && normal(f).dot(normal(m.face(m.opposite(h)))) < 0;
+    expected += against_all;
+  }
+  EXPECT_EQ(inverted.size(), expected);
+  for (Mesh::Face_index f : inverted)
+    for (Mesh::Halfedge_index h : halfedges_around_face(m.halfedge(f), m))
+      EXPECT_LT(normal(f).dot(normal(m.face(m.opposite(h)))), 0) << "face " << f;
 }

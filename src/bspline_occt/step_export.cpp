@@ -14,13 +14,24 @@
 #include <Precision.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
+#include <StepBasic_Product.hxx>
+#include <StepData_StepModel.hxx>
+#include <StepRepr_RepresentationItem.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Face.hxx>
+#include <TransferBRep.hxx>
+#include <TransferBRep_ShapeMapper.hxx>
+#include <Transfer_FinderProcess.hxx>
+#include <XSControl_TransferWriter.hxx>
+#include <XSControl_WorkSession.hxx>
 
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace qmp {
 namespace bspline {
@@ -52,7 +63,7 @@ Handle(Geom_BSplineSurface) to_occt(const Uniform_bicubic_surface& s) {
   return surface;
 }
 
-TopoDS_Compound to_compound(const std::vector<Patch_surface>& surfaces) {
+TopoDS_Compound to_compound(const std::vector<Patch_surface>& surfaces, std::vector<TopoDS_Face>* faces = nullptr) {
   BRep_Builder builder;
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
@@ -64,6 +75,7 @@ TopoDS_Compound to_compound(const std::vector<Patch_surface>& surfaces) {
       throw std::runtime_error(out.str());
     }
     builder.Add(compound, face.Face());
+    if (faces) faces->push_back(face.Face());
   }
   return compound;
 }
@@ -99,16 +111,55 @@ void occt_call(const std::string& what, F f) {
   }
 }
 
+// The model's name: `name`, else the stem of `file`, else a generic one (a STEP product needs one).
+std::string model_name(const std::string& file, const std::string& name) {
+  if (!name.empty()) return name;
+  const std::size_t slash = file.find_last_of("/\\");
+  std::string stem = slash == std::string::npos ? file : file.substr(slash + 1);
+  const std::size_t dot = stem.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) stem.resize(dot);
+  return stem.empty() ? "qmp model" : stem;
+}
+
+// Writes `shape` as AP214 in millimetres, its product named `name` and face `faces[i]` named
+// "<name> patch <patches[i]>" (the name of the STEP advanced face that the face became).
+void write_named_STEP(const std::string& file, const TopoDS_Shape& shape, const std::vector<TopoDS_Face>& faces,
+                      const std::vector<long long>& patches, const std::string& name) {
+  STEPControl_Writer writer;
+  Interface_Static::SetCVal("write.step.schema", "AP214IS");
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
+    throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to STEP");
+  const Handle(Transfer_FinderProcess) finder = writer.WS()->TransferWriter()->FinderProcess();
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    Handle(Standard_Transient) item;
+    if (!finder->FindTypedTransient(TransferBRep::ShapeMapper(finder, faces[i]),
+                                    STANDARD_TYPE(StepRepr_RepresentationItem), item))
+      continue;
+    const std::string face_name = name + " patch " + std::to_string(patches[i]);
+    Handle(StepRepr_RepresentationItem)::DownCast(item)->SetName(new TCollection_HAsciiString(face_name.c_str()));
+  }
+  // The product: named and identified by the model's name (the translator's default is its own
+  // name, and `write.step.product.name` gets a number appended).
+  const Handle(StepData_StepModel) step = writer.Model();
+  for (int i = 1; i <= step->NbEntities(); ++i) {
+    const Handle(StepBasic_Product) product = Handle(StepBasic_Product)::DownCast(step->Value(i));
+    if (product.IsNull()) continue;
+    product->SetId(new TCollection_HAsciiString(name.c_str()));
+    product->SetName(new TCollection_HAsciiString(name.c_str()));
+  }
+  if (writer.Write(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot write " + file);
+}
+
 }  // namespace
 
-void write_STEP(const std::string& file, const std::vector<Patch_surface>& surfaces) {
+void write_STEP(const std::string& file, const std::vector<Patch_surface>& surfaces, const std::string& name) {
   occt_call("cannot write " + file, [&] {
-    STEPControl_Writer writer;
-    Interface_Static::SetCVal("write.step.schema", "AP214IS");
-    Interface_Static::SetCVal("write.step.unit", "MM");
-    if (writer.Transfer(to_compound(surfaces), STEPControl_AsIs) != IFSelect_RetDone)
-      throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the surfaces to STEP");
-    if (writer.Write(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot write " + file);
+    std::vector<TopoDS_Face> faces;
+    const TopoDS_Compound compound = to_compound(surfaces, &faces);
+    std::vector<long long> patches;
+    for (const Patch_surface& ps : surfaces) patches.push_back(static_cast<long long>(ps.patch));
+    write_named_STEP(file, compound, faces, patches, model_name(file, name));
   });
 }
 
@@ -212,6 +263,8 @@ std::size_t count_free_edges(const TopoDS_Shape& shape) {
 struct Built_brep {
   TopoDS_Shape shape;
   Brep_summary summary;
+  std::vector<TopoDS_Face> faces;  ///< by patch index
+  std::vector<long long> patches;  ///< the patch ids
 };
 
 Built_brep to_brep(const Watertight_model& model) {
@@ -315,6 +368,8 @@ Built_brep to_brep(const Watertight_model& model) {
   for (std::size_t p = 0; p < model.patches.size(); ++p) components[find(p)].push_back(p);
 
   Built_brep result;
+  result.faces = faces;
+  for (const Model_patch& mp : model.patches) result.patches.push_back(mp.patch);
   TopoDS_Compound compound;
   builder.MakeCompound(compound);
   std::vector<TopoDS_Shape> parts;
@@ -364,17 +419,12 @@ Built_brep to_brep(const Watertight_model& model) {
 
 }  // namespace
 
-Brep_summary write_STEP(const std::string& file, const Watertight_model& model) {
+Brep_summary write_STEP(const std::string& file, const Watertight_model& model, const std::string& name) {
   Brep_summary summary;
   occt_call("cannot write " + file, [&] {
     const Built_brep b = to_brep(model);
     summary = b.summary;
-    STEPControl_Writer writer;
-    Interface_Static::SetCVal("write.step.schema", "AP214IS");
-    Interface_Static::SetCVal("write.step.unit", "MM");
-    if (writer.Transfer(b.shape, STEPControl_AsIs) != IFSelect_RetDone)
-      throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to STEP");
-    if (writer.Write(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot write " + file);
+    write_named_STEP(file, b.shape, b.faces, b.patches, model_name(file, name));
   });
   return summary;
 }
@@ -392,6 +442,148 @@ Brep_summary write_IGES(const std::string& file, const Watertight_model& model) 
     if (!writer.Write(file.c_str())) throw std::runtime_error("cannot write " + file);
   });
   return summary;
+}
+
+}  // namespace bspline
+}  // namespace qmp
+
+// --- The joins of a STEP file, read back -----------------------------------------------------------
+
+#include <Geom2d_Curve.hxx>
+#include <GeomLProp_SLProps.hxx>
+#include <STEPControl_Reader.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+
+#include <cmath>
+
+namespace qmp {
+namespace bspline {
+namespace {
+
+constexpr double degrees_per_radian = 57.295779513082320876798;
+
+// The angles between the normals of `f0` and `f1` (as oriented in their shell) at `samples` points
+// of their common edge `e`, ends included; a point where a normal is undefined is left out.
+std::vector<double> join_angles(const TopoDS_Edge& e, const TopoDS_Face& f0, const TopoDS_Face& f1, int samples) {
+  std::vector<double> out;
+  double first = 0, last = 0;
+  const Handle(Geom2d_Curve) c0 = BRep_Tool::CurveOnSurface(e, f0, first, last);
+  double first1 = 0, last1 = 0;
+  const Handle(Geom2d_Curve) c1 = BRep_Tool::CurveOnSurface(e, f1, first1, last1);
+  if (c0.IsNull() || c1.IsNull()) return out;
+  const Handle(Geom_Surface) s0 = BRep_Tool::Surface(f0), s1 = BRep_Tool::Surface(f1);
+  for (int k = 0; k < samples; ++k) {
+    const double w = samples > 1 ? static_cast<double>(k) / (samples - 1) : 0.5;
+    const gp_Pnt2d p0 = c0->Value(first + w * (last - first)), p1 = c1->Value(first1 + w * (last1 - first1));
+    GeomLProp_SLProps l0(s0, p0.X(), p0.Y(), 1, Precision::Confusion());
+    GeomLProp_SLProps l1(s1, p1.X(), p1.Y(), 1, Precision::Confusion());
+    if (!l0.IsNormalDefined() || !l1.IsNormalDefined()) continue;
+    gp_Dir n0 = l0.Normal(), n1 = l1.Normal();
+    if (f0.Orientation() == TopAbs_REVERSED) n0.Reverse();
+    if (f1.Orientation() == TopAbs_REVERSED) n1.Reverse();
+    out.push_back(n0.Angle(n1) * degrees_per_radian);
+  }
+  return out;
+}
+
+// The largest normal jump across the multiple-knot lines of a B-spline face, sampled as
+// `measure_face_creases()` does (8 times per unit of the other parameter, ends included), with the
+// one-sided derivatives of the spans on both sides (`LocalD1`).
+void face_creases(const Handle(Geom_BSplineSurface) & s, Step_joins_report& r) {
+  for (const bool along_u : {true, false}) {
+    const int knots = along_u ? s->NbUKnots() : s->NbVKnots();
+    const int other = along_u ? s->NbVKnots() : s->NbUKnots();
+    auto other_knot = [&](int j) { return along_u ? s->VKnot(j) : s->UKnot(j); };
+    for (int i = 2; i < knots; ++i) {
+      if ((along_u ? s->UMultiplicity(i) : s->VMultiplicity(i)) < 2) continue;
+      const double t = along_u ? s->UKnot(i) : s->VKnot(i);
+      double worst = 0;
+      const int samples = static_cast<int>(std::lround(8 * (other_knot(other) - other_knot(1))));
+      for (int k = 0; k <= samples; ++k) {
+        const double x = other_knot(1) + static_cast<double>(k) / 8;
+        int j = 1;  // the span [knot j, knot j + 1) holding x, the last one at the end
+        while (j + 1 < other && other_knot(j + 1) <= x) ++j;
+        gp_Pnt p;
+        gp_Vec du[2], dv[2];
+        for (int side = 0; side < 2; ++side) {
+          if (along_u)
+            s->LocalD1(t, x, i - 1 + side, i + side, j, j + 1, p, du[side], dv[side]);
+          else
+            s->LocalD1(x, t, j, j + 1, i - 1 + side, i + side, p, du[side], dv[side]);
+        }
+        const gp_Vec n0 = du[0].Crossed(dv[0]), n1 = du[1].Crossed(dv[1]);
+        if (n0.Magnitude() > 0 && n1.Magnitude() > 0) worst = std::max(worst, n0.Angle(n1) * degrees_per_radian);
+      }
+      ++r.crease_lines;
+      r.crease_lines_over_one_degree += worst > 1;
+      r.max_crease = std::max(r.max_crease, worst);
+    }
+  }
+}
+
+// The value below which a share `q` of `v` lies (v is reordered).
+double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0;
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
+}
+
+}  // namespace
+
+Step_joins_report measure_STEP_joins(const std::string& file, int samples_per_edge, double feature_median_degrees) {
+  Step_joins_report r;
+  occt_call("cannot read " + file, [&] {
+    STEPControl_Reader reader;
+    if (reader.ReadFile(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot read " + file);
+    reader.TransferRoots();
+    const TopoDS_Shape shape = reader.OneShape();
+    TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+    TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+    std::vector<double> smooth;
+    for (int i = 1; i <= edge_faces.Extent(); ++i) {
+      std::vector<TopoDS_Face> faces;
+      for (TopTools_ListOfShape::Iterator it(edge_faces(i)); it.More(); it.Next())
+        if (std::none_of(faces.begin(), faces.end(), [&](const TopoDS_Face& f) { return f.IsSame(it.Value()); }))
+          faces.push_back(TopoDS::Face(it.Value()));
+      if (faces.size() != 2) continue;
+      ++r.shared_edges;
+      std::vector<double> a = join_angles(TopoDS::Edge(edge_faces.FindKey(i)), faces[0], faces[1], samples_per_edge);
+      if (a.empty()) continue;
+      std::vector<double> sorted = a;
+      if (quantile(sorted, 0.5) > feature_median_degrees) {
+        ++r.feature_joins;
+        continue;
+      }
+      ++r.smooth_joins;
+      const double worst = *std::max_element(a.begin(), a.end());
+      r.smooth_joins_over_one_degree += worst > 1;
+      r.smooth_joins_over_twenty_degrees += worst > 20;
+      smooth.insert(smooth.end(), a.begin(), a.end());
+    }
+    r.samples = smooth.size();
+    if (!smooth.empty()) {
+      r.max = *std::max_element(smooth.begin(), smooth.end());
+      double sum = 0;
+      std::size_t under = 0;
+      for (double a : smooth) {
+        sum += a;
+        under += a < 0.1;
+      }
+      r.mean = sum / static_cast<double>(smooth.size());
+      r.share_under_tenth_degree = static_cast<double>(under) / static_cast<double>(smooth.size());
+      r.p90 = quantile(smooth, 0.9);
+      r.p99 = quantile(smooth, 0.99);
+    }
+    for (TopExp_Explorer x(shape, TopAbs_FACE); x.More(); x.Next()) {
+      ++r.faces;
+      const Handle(Geom_BSplineSurface) s =
+          Handle(Geom_BSplineSurface)::DownCast(BRep_Tool::Surface(TopoDS::Face(x.Current())));
+      if (!s.IsNull()) face_creases(s, r);
+    }
+  });
+  return r;
 }
 
 }  // namespace bspline

@@ -8,8 +8,10 @@
 #include "html_view.h"  // --html (the HTML viewer hook)
 
 #include <qmp/bspline/deviation.h>
+#include <qmp/bspline/face_creases.h>
 #include <qmp/bspline/fit_patches.h>
 #include <qmp/bspline/fit_watertight.h>
+#include <qmp/inverted_quads.h>
 #include <qmp/patch_grids.h>
 #include <boost/math/constants/constants.hpp>
 #ifdef QMP_WITH_OCCT
@@ -149,13 +151,40 @@ Json continuity_json(const qmp::bspline::Continuity_report& c) {
            {{"max_normal_jump_degrees", c.max_normal_jump_smooth},
             {"max_normal_jump_away_from_feature_corners_degrees", c.max_normal_jump_smooth_interior},
             {"max_normal_jump_at_vertices_degrees", c.max_normal_jump_smooth_at_vertices},
+            {"p99_normal_jump_degrees", c.p99_normal_jump_smooth},
+            {"share_under_0.1_degree", c.share_smooth_under_tenth_degree},
             {"mean_normal_jump_degrees", c.mean_normal_jump_smooth}}},
           {"feature",
            {{"max_normal_jump_degrees", c.max_normal_jump_feature},
             {"mean_normal_jump_degrees", c.mean_normal_jump_feature}}}};
 }
 
+Json face_creases_json(const qmp::bspline::Face_crease_report& f) {
+  return {{"lines", f.lines},
+          {"lines_over_0.5_degree", f.lines_over_half_degree},
+          {"lines_over_1_degree", f.lines_over_one_degree},
+          {"max_normal_jump_degrees", f.max_normal_jump},
+          {"worst_patch", f.worst_patch}};
+}
+
 #ifdef QMP_WITH_OCCT
+Json joins_json(const qmp::bspline::Step_joins_report& s) {
+  return {{"faces", s.faces},
+          {"shared_edges", s.shared_edges},
+          {"smooth_joins", s.smooth_joins},
+          {"feature_joins", s.feature_joins},
+          {"smooth_joins_over_1_degree", s.smooth_joins_over_one_degree},
+          {"smooth_joins_over_20_degrees", s.smooth_joins_over_twenty_degrees},
+          {"max_degrees", s.max},
+          {"p90_degrees", s.p90},
+          {"p99_degrees", s.p99},
+          {"mean_degrees", s.mean},
+          {"share_under_0.1_degree", s.share_under_tenth_degree},
+          {"crease_lines", s.crease_lines},
+          {"crease_lines_over_1_degree", s.crease_lines_over_one_degree},
+          {"max_crease_degrees", s.max_crease}};
+}
+
 Json brep_json(const qmp::bspline::Brep_summary& b, double ms) {
   return {{"solids", b.solids},
           {"shells", b.shells},
@@ -398,6 +427,15 @@ int run_fit(const std::vector<std::string>& args) {
   };
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&r](Mesh::Face_index f) { return r.face_patch[static_cast<std::size_t>(f)]; });
+  // Inverted quads are valid input, but the user must know of them: a warning, and the report.
+  Json inverted = Json::array();
+  for (Mesh::Face_index f : qmp::find_inverted_quads(r.mesh)) inverted.push_back(static_cast<std::size_t>(f));
+  if (!inverted.empty()) {
+    std::cerr << "qmp: warning: " << o.input << " has " << inverted.size()
+              << " inverted quads (normal against all their neighbours'), faces";
+    for (std::size_t i = 0; i < inverted.size() && i < 20; ++i) std::cerr << " " << inverted[i].get<std::size_t>();
+    std::cerr << (inverted.size() > 20 ? " ..." : "") << " (0-based, in the file's order)\n";
+  }
   namespace bp = qmp::bspline::parameters;
   std::vector<Patch_surface> surfaces;   // uniform
   qmp::bspline::Watertight_model model;  // watertight; the topology only for uniform
@@ -437,9 +475,10 @@ int run_fit(const std::vector<std::string>& args) {
             << "across boundaries (" << c.smooth_chains << " smooth, " << c.feature_chains << " feature, "
             << c.border_chains << " border chains): max gap " << c.max_gap << " (" << c.max_gap_relative
             << "), max normal jump on smooth ones " << c.max_normal_jump_smooth << " deg (away from feature corners "
-            << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices
-            << ", mean " << c.mean_normal_jump_smooth << "), on feature curves " << c.max_normal_jump_feature
-            << " (mean " << c.mean_normal_jump_feature << ")\n";
+            << c.max_normal_jump_smooth_interior << ", at vertices " << c.max_normal_jump_smooth_at_vertices << ", p99 "
+            << c.p99_normal_jump_smooth << ", " << 100 * c.share_smooth_under_tenth_degree
+            << " % of samples under 0.1, mean " << c.mean_normal_jump_smooth << "), on feature curves "
+            << c.max_normal_jump_feature << " (mean " << c.mean_normal_jump_feature << ")\n";
   }
 
   std::vector<Staged_file> staged;
@@ -469,12 +508,15 @@ int run_fit(const std::vector<std::string>& args) {
   });
   Json cad = Json::object();
 #ifdef QMP_WITH_OCCT
+  const std::string model_name = std::filesystem::path(o.input).stem().string();  // STEP product and face names
   auto cad_file = [&](const std::string& target, const char* key, auto write_model, auto write_surfaces) {
     stage(staged, target, [&](const std::string& path) {
       const auto start = std::chrono::steady_clock::now();
       if (o.watertight) {
         const qmp::bspline::Brep_summary b = write_model(path);
         cad[key] = brep_json(b, ms_since(start));
+        if (std::string(key) == "step")
+          cad[key]["joins_read_back"] = joins_json(qmp::bspline::measure_STEP_joins(path));
         if (!o.quiet)
           summary << target << ": " << b.solids << " solids, " << b.shells << " shells, " << b.faces << " faces, "
                   << b.edges << " edges, valid: " << (b.valid ? "yes" : "no") << ", free edges: " << b.free_edges
@@ -486,14 +528,17 @@ int run_fit(const std::vector<std::string>& args) {
     });
   };
   cad_file(
-      o.step, "step", [&](const std::string& p) { return qmp::bspline::write_STEP(p, model); },
-      [&](const std::string& p) { qmp::bspline::write_STEP(p, surfaces); });
+      o.step, "step", [&](const std::string& p) { return qmp::bspline::write_STEP(p, model, model_name); },
+      [&](const std::string& p) { qmp::bspline::write_STEP(p, surfaces, model_name); });
   cad_file(
       o.iges, "iges", [&](const std::string& p) { return qmp::bspline::write_IGES(p, model); },
       [&](const std::string& p) { qmp::bspline::write_IGES(p, surfaces); });
 #endif
   if (!o.report.empty()) {
-    const Json j = report_json(o, partition, r, d, c, timings, cad);
+    Json j = report_json(o, partition, r, d, c, timings, cad);
+    if (o.watertight)
+      j["continuity"]["face_creases"] = face_creases_json(qmp::bspline::measure_face_creases(model.patches));
+    j["inverted_quads"] = {{"count", inverted.size()}, {"faces", inverted}};
     stage(staged, o.report, json_file(o.report, j));
   }
   for (Staged_file& f : staged) f.commit();

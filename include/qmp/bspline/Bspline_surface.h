@@ -162,10 +162,13 @@ class Bspline_surface {
   const Point_3& pole(int a, int b) const { return poles_[static_cast<std::size_t>(b) * poles_u() + a]; }
 
   Point_3 point(double u, double v) const { return evaluate(u, v, 0).point; }
-  Derivatives evaluate(double u, double v, int order = 2) const {
+  Derivatives evaluate(double u, double v, int order = 2) const { return evaluate(u, v, order, false, false); }
+  /// The derivatives at (u, v) as limits from below in u (`from_left_u`) and/or in v: on a knot
+  /// line of multiplicity three the surface is only C0, and the two sides' derivatives differ.
+  Derivatives evaluate(double u, double v, int order, bool from_left_u, bool from_left_v) const {
     u = std::min(std::max(u, 0.0), ku_.back());
     v = std::min(std::max(v, 0.0), kv_.back());
-    const int su = internal::find_span(ku_, u), sv = internal::find_span(kv_, v);
+    const int su = internal::find_span(ku_, u, from_left_u), sv = internal::find_span(kv_, v, from_left_v);
     double bu[3][4], bv[3][4];
     internal::basis_derivatives(ku_, su, u, std::min(order, 2), bu);
     internal::basis_derivatives(kv_, sv, v, std::min(order, 2), bv);

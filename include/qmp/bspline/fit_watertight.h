@@ -1126,6 +1126,9 @@ struct Continuity_report {
   /// without that information, at every vertex).
   double max_normal_jump_smooth = 0, mean_normal_jump_smooth = 0, max_normal_jump_smooth_interior = 0,
          max_normal_jump_smooth_at_vertices = 0;
+  /// The distribution of the smooth-chain samples: the 99th percentile (degrees) and the share of
+  /// samples under 0.1 degree (what a reflection-line check sees as tangent-continuous).
+  double p99_normal_jump_smooth = 0, share_smooth_under_tenth_degree = 0;
   double max_normal_jump_feature = 0, mean_normal_jump_feature = 0;
   /// Where the largest smooth-chain jump is: the chain (index into `model.chains`) and parameter.
   std::size_t worst_smooth_chain = 0;
@@ -1158,6 +1161,7 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
   const double degrees = 180 / boost::math::constants::pi<double>();
   double sum_smooth = 0, sum_feature = 0;
   std::size_t count_smooth = 0, count_feature = 0;
+  std::vector<double> smooth_angles;
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const Model_chain& mc = model.chains[c];
     const double edges = static_cast<double>(mc.vertices.size() - 1);
@@ -1211,10 +1215,18 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
         if (!near_corner) r.max_normal_jump_smooth_interior = std::max(r.max_normal_jump_smooth_interior, angle);
         sum_smooth += angle;
         ++count_smooth;
+        smooth_angles.push_back(angle);
       }
     }
   }
-  if (count_smooth > 0) r.mean_normal_jump_smooth = sum_smooth / count_smooth;
+  if (count_smooth > 0) {
+    r.mean_normal_jump_smooth = sum_smooth / count_smooth;
+    const auto p99 = smooth_angles.begin() + static_cast<std::ptrdiff_t>(0.99 * (smooth_angles.size() - 1));
+    std::nth_element(smooth_angles.begin(), p99, smooth_angles.end());
+    r.p99_normal_jump_smooth = *p99;
+    const auto under = std::count_if(smooth_angles.begin(), smooth_angles.end(), [](double a) { return a < 0.1; });
+    r.share_smooth_under_tenth_degree = static_cast<double>(under) / smooth_angles.size();
+  }
   if (count_feature > 0) r.mean_normal_jump_feature = sum_feature / count_feature;
   if (bbox_diagonal > 0) r.max_gap_relative = r.max_gap / bbox_diagonal;
   return r;

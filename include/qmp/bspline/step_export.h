@@ -35,9 +35,11 @@
 namespace qmp {
 namespace bspline {
 
-/// Writes `surfaces` as B-spline surfaces (one face each) to the STEP file `file` (AP214).
+/// Writes `surfaces` as B-spline surfaces (one face each) to the STEP file `file` (AP214). The
+/// product is named `name` (the file's stem if empty) and each face "<name> patch <id>", so that a
+/// CAD system lists the model and its patches by name, not by the translator's default.
 /// \throws std::runtime_error if OpenCASCADE cannot build or write them.
-void write_STEP(const std::string& file, const std::vector<Patch_surface>& surfaces);
+void write_STEP(const std::string& file, const std::vector<Patch_surface>& surfaces, const std::string& name = "");
 
 /// Writes `surfaces` as B-spline surfaces (one trimmed-surface face each, IGES entity 128 under
 /// 144) to the IGES file `file`.
@@ -57,9 +59,34 @@ struct Brep_summary {
 /// B-spline surface, trimmed by its boundary chains) whose edges are the chains' B-spline curves,
 /// each edge and vertex shared by the faces it bounds (built with OpenCASCADE's topology, not
 /// sewn); a component without border becomes a closed shell and a solid, oriented outwards.
+/// The product and the faces are named as by `write_STEP(file, surfaces, name)`.
 /// \returns the shape's summary (validity and free edges checked before writing).
 /// \throws std::runtime_error if OpenCASCADE cannot build, check or write it.
-Brep_summary write_STEP(const std::string& file, const Watertight_model& model);
+Brep_summary write_STEP(const std::string& file, const Watertight_model& model, const std::string& name = "");
+
+/// The joins of a B-rep as a CAD system sees them, read back from the STEP file `file` with
+/// OpenCASCADE (`STEPControl_Reader`): for every edge shared by two faces, the angle between the
+/// two faces' normals (oriented as in the shell; `GeomLProp_SLProps` at the edge's pcurves) at
+/// `samples_per_edge` points along it, ends included. An edge whose median angle exceeds
+/// `feature_median_degrees` is a feature join (meant to be sharp), every other one a smooth join.
+/// Inside the faces, every isoparametric line of a B-spline face at an interior knot of
+/// multiplicity two or more is sampled on both sides (`Geom_BSplineSurface::LocalD1`).
+struct Step_joins_report {
+  std::size_t faces = 0, shared_edges = 0, smooth_joins = 0, feature_joins = 0;
+  /// Smooth joins with a normal jump over 1 degree, and over 20 degrees, somewhere along them.
+  std::size_t smooth_joins_over_one_degree = 0, smooth_joins_over_twenty_degrees = 0;
+  /// Over all samples of the smooth joins, degrees; the share of samples under 0.1 degree.
+  double max = 0, p90 = 0, p99 = 0, mean = 0, share_under_tenth_degree = 0;
+  std::size_t samples = 0;
+  /// Multiple-knot lines inside the faces: how many, how many with a jump over 1 degree, the largest.
+  std::size_t crease_lines = 0, crease_lines_over_one_degree = 0;
+  double max_crease = 0;
+};
+
+/// Measures the joins of the STEP file `file` (see `Step_joins_report`).
+/// \throws std::runtime_error if the file cannot be read as STEP.
+Step_joins_report measure_STEP_joins(const std::string& file, int samples_per_edge = 17,
+                                     double feature_median_degrees = 20);
 
 /// The same B-rep written to the IGES file `file` as IGES 5.3 B-rep solids and shells (entities
 /// 186, 514, 510, 508, 504, 502).
