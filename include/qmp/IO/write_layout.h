@@ -1,9 +1,11 @@
-// Writes the coarse layout of a partition (qmp/partition_layout.h) as a Wavefront OBJ: one polygon
-// per patch through its corners and the T-junctions on its sides, in the mesh's coordinates and
-// the mesh's orientation, so that MeshLab, Blender or a quad-layout tool opens it as a coarse
-// polygon mesh. Only junction vertices are written (renumbered from 1 in order of vertex index);
-// a comment before each face gives the patch id and its grid size, and each face is its own
-// group `patch_<id>`.
+/// \file write_layout.h
+/// \ingroup IO
+/// Writes the coarse layout of a partition (qmp/partition_layout.h) as a Wavefront OBJ: one polygon
+/// per patch through its corners and the T-junctions on its sides, in the mesh's coordinates and
+/// the mesh's orientation, so that MeshLab, Blender or a quad-layout tool opens it as a coarse
+/// polygon mesh. Only junction vertices are written (renumbered from 1 in order of vertex index);
+/// a comment before each face gives the patch id and its grid size, and each face is its own
+/// group `patch_<id>`.
 #ifndef QMP_IO_WRITE_LAYOUT_H
 #define QMP_IO_WRITE_LAYOUT_H
 
@@ -20,6 +22,7 @@
 namespace qmp {
 namespace IO {
 
+/// \ingroup IO
 /// Writes `layout`, computed from `g`, to `out` as OBJ.
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
