@@ -5,7 +5,8 @@
 # other units (options, suite, measuring, tables) do not include CGAL.
 find_package(nlohmann_json 3.10 REQUIRED)
 
-add_executable(qmp_bench qmp_bench.cpp options.cpp suite.cpp run_case.cpp measure.cpp tables.cpp)
+add_executable(qmp_bench qmp_bench.cpp options.cpp suite.cpp run_case.cpp case_times.cpp measure.cpp tables.cpp
+               table_format.cpp sweep_tables.cpp)
 target_link_libraries(qmp_bench PRIVATE qmp::qmp qmp_common nlohmann_json::nlohmann_json)
 set_source_files_properties(options.cpp PROPERTIES COMPILE_DEFINITIONS QMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Fitting deviation per method, when the B-spline fitting module is built.

@@ -8,6 +8,7 @@
 #include <qmp/IO/read_quad_mesh.h>
 #include <qmp/Motorcycle_graph.h>
 #include <qmp/generators.h>
+#include <qmp/partition_quad_mesh.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
@@ -55,7 +56,7 @@ Prepared& prepared(const std::string& name) {
 
 std::size_t traced_edges(const Graph& mg) {
   std::size_t n = 0;
-  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) n += p.number_of_edges();
+  for (const qmp::Indexed_path& p : mg.indexed_paths()) n += p.vertices.size() - 1;
   return n;
 }
 
@@ -115,11 +116,11 @@ void raw_walk(benchmark::State& state, std::string mesh, bool cold) {
   };
   std::vector<Walk> walk;
   std::size_t edges = 0;
-  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) {
+  for (const auto& p : mg.tracing_state().paths) {
     walk.push_back({p.first_halfedge, static_cast<int>(p.number_of_edges())});
     edges += p.number_of_edges();
   }
-  const qmp::internal::Quad_topology& t = mg.topology();
+  const auto& t = mg.topology();  // the engine's compact connectivity, which the walks read
   std::vector<int> owner(t.number_of_edges(), -1);
   for (auto _ : state) {
     if (cold) {
@@ -151,7 +152,7 @@ void raw_walk_surface_mesh(benchmark::State& state, std::string mesh) {
   mg.clear_paths();
   mg.add_extraordinary_seeds();
   mg.trace();
-  const qmp::internal::Quad_topology& t = mg.topology();
+  const auto& t = mg.topology();  // the engine's compact connectivity, which the walks read
   // the graph numbers halfedges by the mesh's own indices here (a Surface_mesh without garbage)
   for (int h = 0; h < t.number_of_halfedges(); ++h)
     if (static_cast<int>(g.target(Mesh::Halfedge_index(h)).idx()) != t.target[h]) {
@@ -164,7 +165,7 @@ void raw_walk_surface_mesh(benchmark::State& state, std::string mesh) {
   };
   std::vector<Walk> walk;
   std::size_t edges = 0;
-  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) {
+  for (const auto& p : mg.tracing_state().paths) {
     walk.push_back({Mesh::Halfedge_index(p.first_halfedge), static_cast<int>(p.number_of_edges())});
     edges += p.number_of_edges();
   }
@@ -204,10 +205,7 @@ void pf_first_iteration(benchmark::State& state, std::string mesh) {
   std::size_t candidates = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    mg.clear_paths();
-    mg.add_extraordinary_seeds();
-    mg.trace(qmp::Dihedral_speed());
-    mg.cut_non_disk_regions();
+    qmp::run_partition_stages(mg, qmp::parameters::method(qmp::Method::sc));  // pf before its flip
     state.ResumeTiming();
     candidates += mg.flip_paths(qmp::parameters::number_of_iterations(std::size_t(1))).candidates_evaluated;
   }
@@ -221,10 +219,7 @@ void pf_full(benchmark::State& state, std::string mesh) {
   std::size_t candidates = 0, iterations = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    mg.clear_paths();
-    mg.add_extraordinary_seeds();
-    mg.trace(qmp::Dihedral_speed());
-    mg.cut_non_disk_regions();
+    qmp::run_partition_stages(mg, qmp::parameters::method(qmp::Method::sc));  // pf before its flip
     state.ResumeTiming();
     const qmp::Flip_statistics s = mg.flip_paths();
     candidates += s.candidates_evaluated;

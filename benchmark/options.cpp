@@ -224,11 +224,27 @@ std::string method_list() {
   return s;
 }
 
+const char* stage_key(qmp::Partition_stage s) {
+  switch (s) {
+    case qmp::Partition_stage::dihedral_angles:
+      return "dihedral";
+    case qmp::Partition_stage::feature_curves:
+      return "features";
+    case qmp::Partition_stage::removal:
+      return "removal_smooth";
+    default:
+      return qmp::to_string(s);
+  }
+}
+
 std::vector<std::string> stage_keys(const std::string& name) {
-  if (name == "mcg") return {"seeds", "trace", "cut"};
-  if (name == "sc") return {"seeds", "trace", "cut"};
-  if (name == "pf") return {"seeds", "trace", "cut", "flip"};
-  return {"seeds", "features", "trace", "cut", "flip", "removal", "removal_smooth"};
+  std::vector<std::string> keys;
+  for (const qmp::Partition_stage s : qmp::stages_of(qmp::to_method(name))) {
+    if (s == qmp::Partition_stage::dihedral_angles) continue;           // once per mesh: dihedral_ms
+    if (s == qmp::Partition_stage::removal) keys.push_back("removal");  // the variant, before the removal kept
+    keys.push_back(stage_key(s));
+  }
+  return keys;
 }
 
 void print_usage(std::FILE* out) { std::fprintf(out, usage, method_list().c_str()); }

@@ -2,6 +2,8 @@
 #ifndef QMP_BENCH_OPTIONS_H
 #define QMP_BENCH_OPTIONS_H
 
+#include <qmp/partition_types.h>
+
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -63,8 +65,13 @@ struct Case {
 const std::vector<std::string>& method_names();
 /// Their names, comma-separated, for messages.
 std::string method_list();
-/// The keys of `stages_ms` of method `name` that the CSV output has columns for (the JSON output
-/// has one more, "dihedral": ~0, as the angles are computed once per mesh, before the methods).
+/// The key of a stage in the JSON output: the old names of the benchmark, which the paper's columns
+/// and the figures of README.md use. The removal the run keeps is "removal_smooth" (with the
+/// smoothness criterion, N_t3/N_s3); the recorder's variant without it is "removal" (N_t2/N_s2).
+const char* stage_key(qmp::Partition_stage s);
+/// The keys of `stages_ms` of method `name` that the CSV output has columns for, from the stages
+/// of `qmp::stages_of()` (the JSON output has one more, "dihedral": ~0, as the angles are computed
+/// once per mesh, before the methods).
 std::vector<std::string> stage_keys(const std::string& name);
 
 /// The options of the command line. \throws std::invalid_argument for a bad one.

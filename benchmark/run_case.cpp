@@ -5,6 +5,7 @@
 // memory and the fitting deviation.
 #include "run_case.h"
 
+#include "case_times.h"
 #include "measure.h"
 #include "tables.h"
 
@@ -14,6 +15,8 @@
 #include <qmp/generators.h>
 #include <qmp/is_structured_partition.h>
 #include <qmp/partition_quad_mesh.h>
+
+#include <partition_settings.h>
 
 #ifdef QMP_WITH_BSPLINE
 #include <qmp/bspline/deviation.h>
@@ -131,8 +134,10 @@ struct Walk_path {
 // The floor of tracing: each path of the MCG walked from its seed along straight(), one edge at a
 // time, touching only `next`, `target` and an edge-owner array; no queue, no events, no checks.
 // Returns a checksum so that the walk cannot be optimised away.
-long long raw_walk(const qmp::internal::Quad_topology& t, const std::vector<Walk_path>& paths,
-                   std::vector<int>& owner) {
+// `t` is the engine's compact connectivity (`Motorcycle_graph::topology()`): the walk measures the
+// floor of the engine on the arrays it reads.
+template <typename Topology>
+long long raw_walk(const Topology& t, const std::vector<Walk_path>& paths, std::vector<int>& owner) {
   long long sum = 0;
   const int* next = t.next.data();
   const int* target = t.target.data();
@@ -148,17 +153,12 @@ long long raw_walk(const qmp::internal::Quad_topology& t, const std::vector<Walk
   return sum;
 }
 
-struct Walk_times {
-  std::size_t traced_edges = 0;
-  std::vector<double> warm_ms, cold_ms;  // one per repeat
-};
-
 // The walk over the paths the MCG trace just made: warm (repeated for 20 ms) and cold (median of
 // 5 walks, each after evicting the caches, the flush's memory left out of the peak).
 void measure_walk(const Graph& mg, Walk_times& w, Peak_rss& peak_rss) {
   std::vector<Walk_path> walk;
   std::size_t edges = 0;
-  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) {
+  for (const auto& p : mg.tracing_state().paths) {
     walk.push_back({p.first_halfedge, static_cast<int>(p.number_of_edges())});
     edges += p.number_of_edges();
   }
@@ -188,65 +188,7 @@ void measure_walk(const Graph& mg, Walk_times& w, Peak_rss& peak_rss) {
 }
 
 // ----------------------------------------------------------------------------------------------
-// the straight-chain bound of the feature coverage
-
-/// The share of the feature edges' dihedral weight (edges with theta > rho, as the coverage counts
-/// them) that lies on maximal straight chains of at least `min_edges` feature edges: chains that
-/// pass only through regular interior vertices, straight on, as a path does. What a partition into
-/// straight paths can reasonably cover (a chain that bends or stops at an extraordinary vertex
-/// cannot be one path).
-double straight_chain_share(const Graph& mg, double rho, std::size_t min_edges) {
-  const qmp::internal::Quad_topology& t = mg.topology();
-  const std::vector<double>& theta = mg.dihedral_angles();
-  const int ne = t.number_of_edges();
-  std::vector<char> feature(static_cast<std::size_t>(ne)), seen(static_cast<std::size_t>(ne), 0);
-  double total = 0, on_chains = 0;
-  for (int e = 0; e < ne; ++e)
-    if ((feature[e] = mg.is_feature_edge(e, rho))) total += theta[e];
-  std::vector<int> chain;
-  for (int e = 0; e < ne; ++e) {
-    if (!feature[e] || seen[e]) continue;
-    chain.assign(1, e);
-    seen[e] = 1;
-    for (int h0 : {2 * e, 2 * e + 1})
-      for (int h = h0; t.is_regular_interior(t.target[h]);) {
-        h = t.straight(h);
-        const int next_edge = qmp::internal::Quad_topology::edge(h);
-        if (!feature[next_edge] || seen[next_edge]) break;
-        seen[next_edge] = 1;
-        chain.push_back(next_edge);
-      }
-    if (chain.size() >= min_edges)
-      for (int c : chain) on_chains += theta[c];
-  }
-  return total > 0 ? on_chains / total : 1.0;
-}
-
-// ----------------------------------------------------------------------------------------------
 // one method
-
-qmp::Method method_of(const std::string& name) {
-  if (name == "mcg") return qmp::Method::mcg;
-  if (name == "sc") return qmp::Method::sc;
-  if (name == "pf") return qmp::Method::pf;
-  return qmp::Method::fc;
-}
-
-/// The key of a stage in the JSON output: the old names of the benchmark, which the paper's columns
-/// and the figures of README.md use. The removal the run keeps is "removal_smooth" (with the
-/// smoothness criterion, N_t3/N_s3); the recorder's variant without it is "removal" (N_t2/N_s2).
-const char* stage_key(qmp::Partition_stage s) {
-  switch (s) {
-    case qmp::Partition_stage::dihedral_angles:
-      return "dihedral";
-    case qmp::Partition_stage::feature_curves:
-      return "features";
-    case qmp::Partition_stage::removal:
-      return "removal_smooth";
-    default:
-      return qmp::to_string(s);
-  }
-}
 
 /// The recorder, plus the progress line and the raw walk right after the MCG trace (between two
 /// stages: not in any stage's time).
@@ -262,11 +204,6 @@ struct Bench_visitor : qmp::Default_partition_visitor {
   void flip_applied(const qmp::Flip_step& step) { recorder.flip_applied(step); }
 };
 
-struct Method_run {  // one run of one method
-  std::map<std::string, double> stage_ms;
-  double ms = 0, check_ms = 0, reset_ms = 0;
-};
-
 Json snapshot_json(const qmp::Stage_record& r) {
   return {{"patches", r.statistics.patches}, {"t_junctions", r.statistics.t_junctions}};
 }
@@ -277,12 +214,7 @@ Json method_result(const Graph& mg, const std::string& method, const qmp::Partit
   Json res;
   const qmp::Partition_statistics st = mg.statistics();
   const qmp::Feature_coverage cov = mg.feature_coverage(qmp::parameters::rho(o.rho));
-  res["patches"] = st.patches;
-  res["t_junctions"] = st.t_junctions;
-  res["plus_junctions"] = st.plus_junctions;
-  res["paths"] = st.paths;
-  res["cut_paths"] = st.cut_paths;
-  res["traced_edges"] = st.traced_edges;
+  qmp_common::put_statistics(res, st, true);
   res["cost"] = mg.cost(qmp::parameters::alpha(o.cost.alpha).epsilon(o.cost.epsilon));
   res["feature_coverage"] = cov.covered;
   res["feature_edges"] = cov.feature_edges;
@@ -306,11 +238,7 @@ Json method_result(const Graph& mg, const std::string& method, const qmp::Partit
 
 qmp::Partition_check check_labels(const Graph& mg, std::vector<int>& face_patch) {
   mg.patch_labels(face_patch);
-  std::vector<long long> lab(face_patch.begin(), face_patch.end());
-  std::vector<std::vector<int>> path_vertices;
-  path_vertices.reserve(mg.tracing_state().paths.size());
-  for (const qmp::internal::Path_record& p : mg.tracing_state().paths) path_vertices.push_back(p.vertices);
-  return qmp::internal::check_partition(mg.topology(), lab, &path_vertices);
+  return mg.check();
 }
 
 /// What one run of a method gives: its times, and (on the first repeat) its result and labels.
@@ -327,7 +255,7 @@ Json view_stage_json(const Graph& mg, const std::string& name, const Json& resul
                      const std::vector<int>& labels, const Options& o) {
   const auto cost = qmp::parameters::alpha(o.cost.alpha).epsilon(o.cost.epsilon);
   Json paths = Json::array();
-  const std::vector<qmp::internal::Path_record>& records = mg.tracing_state().paths;
+  const std::vector<qmp::Indexed_path> records = mg.indexed_paths();
   for (std::size_t i = 0; i < records.size(); ++i)
     paths.push_back({{"vertices", records[i].vertices},
                      {"kind", qmp::to_string(records[i].kind)},
@@ -350,18 +278,20 @@ Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, 
                           const Fc_setting& setting = Fc_setting(), bool variant = true) {
   Method_outcome out;
   const bool fc = name == "fc";
-  const auto np = qmp::parameters::method(method_of(name))
-                      .alpha(o.cost.alpha)
-                      .epsilon(o.cost.epsilon)
-                      .rho(o.rho)
-                      .count_edges(setting.count_edges)
-                      .tau(setting.tau)
-                      .feature_length(setting.feature_length)
-                      .tagging_distance(setting.tagging_distance)
-                      .tagging(setting.tagging)
-                      .smoothness(setting.smoothness)
-                      .smooth_angle(setting.smooth_angle_degrees * boost::math::constants::pi<double>() / 180)
-                      .remove_flat_paths(fc);
+  qmp_common::Partition_settings settings;
+  settings.method = qmp::to_method(name);
+  settings.alpha = o.cost.alpha;
+  settings.epsilon = o.cost.epsilon;
+  settings.rho = o.rho;
+  settings.count_edges = setting.count_edges;
+  settings.tau = setting.tau;
+  settings.feature_length = setting.feature_length;
+  settings.tagging_distance = setting.tagging_distance;
+  settings.tagging = setting.tagging;
+  settings.smoothness = setting.smoothness;
+  settings.smooth_angle = setting.smooth_angle_degrees * boost::math::constants::pi<double>() / 180;
+  settings.remove_flat = fc;
+  const auto np = qmp_common::named_parameters(settings);
   qmp::Partition_recorder recorder(np);
   recorder.removal_variant(fc && variant);
   Bench_visitor visitor{{}, recorder, [&](qmp::Partition_stage s, const Graph& g) {
@@ -386,7 +316,7 @@ Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, 
     out.view_stage = view_stage_json(mg, name, out.result, out.run.ms - variant_ms, out.labels, o);
     if (fc) {
       out.feature_curves = Json::array();
-      for (const qmp::internal::Feature_curve_record& c : mg.feature_curve_records())
+      for (const qmp::Indexed_feature_curve& c : mg.feature_curve_records())
         out.feature_curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
     }
   }
@@ -421,10 +351,8 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
   mg.dihedral_angles();
   cr.dihedral_ms.push_back(now_ms() - t0);
   if (r == 0) {
-    std::size_t ev = 0;
-    for (int v = 0; v < mg.topology().number_of_vertices(); ++v) ev += mg.topology().is_extraordinary(v);
-    j["extraordinary_vertices"] = ev;
-    j["straight_chain_coverage"] = straight_chain_share(mg, o.rho, 8);
+    j["extraordinary_vertices"] = mg.extraordinary_vertices().size();
+    j["straight_chain_coverage"] = qmp::straight_chain_coverage(mg, o.rho, 8);
   }
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi) {
     try {
@@ -447,41 +375,8 @@ void run_repeat(const Mesh& mesh, const Options& o, int r, Case_runs& cr, Json& 
   }
 #ifdef QMP_WITH_HTML_VIEW
   // once, after the timed runs: the same edges for every method
-  if (r == 0 && !o.html_dir.empty()) cr.feature_edges = qmp_cli::feature_edge_vertices(mg, o.rho);
+  if (r == 0 && !o.html_dir.empty()) cr.feature_edges = mg.feature_edge_vertices(o.rho);
 #endif
-}
-
-Json method_medians(const Json& result, const std::vector<Method_run>& runs) {
-  Json res = result;
-  if (res.contains("error")) return res;
-  std::vector<double> total, check, reset;
-  std::map<std::string, std::vector<double>> per_stage;
-  for (const Method_run& run : runs) {
-    total.push_back(run.ms);
-    check.push_back(run.check_ms);
-    reset.push_back(run.reset_ms);
-    for (const auto& [name, ms] : run.stage_ms) per_stage[name].push_back(ms);
-  }
-  res["ms"] = median(total);
-  Json stages = Json::object();
-  for (const char* key : {"dihedral", "seeds", "features", "trace", "cut", "flip", "removal", "removal_smooth"})
-    if (per_stage.count(key)) stages[key] = median(per_stage[key]);
-  stages["check"] = median(check);
-  stages["reset"] = median(reset);
-  res["stages_ms"] = stages;
-  return res;
-}
-
-void walk_ratios(const Case_runs& cr, const Json& methods, Json& j) {
-  if (cr.walk.warm_ms.empty()) return;
-  j["traced_edges"] = cr.walk.traced_edges;
-  j["walk_ms"] = median(cr.walk.warm_ms);
-  j["walk_cold_ms"] = median(cr.walk.cold_ms);
-  if (!methods.contains("mcg") || !methods["mcg"].contains("stages_ms") || cr.walk.traced_edges == 0) return;
-  const double trace = methods["mcg"]["stages_ms"]["trace"].get<double>();
-  if (j["walk_ms"].get<double>() > 0) j["trace_walk_ratio"] = trace / j["walk_ms"].get<double>();
-  if (j.contains("trace_walk_ratio") && j["walk_cold_ms"].get<double>() > 0)
-    j["trace_cold_walk_ratio"] = trace / j["walk_cold_ms"].get<double>();
 }
 
 #ifdef QMP_WITH_BSPLINE
@@ -628,15 +523,6 @@ void write_view_page(const Case& c, const Mesh& mesh, const Case_runs& cr, const
 
 }  // namespace
 
-Progress::Progress(bool on, std::size_t k, std::size_t n, std::string name)
-    : on_(on && isatty(STDERR_FILENO)), k_(k), n_(n), name_(std::move(name)) {}
-
-void Progress::operator()(const std::string& what) const {
-  if (!on_) return;
-  std::fprintf(stderr, "\r\033[Kmesh %zu of %zu: %s: %s", k_, n_, name_.c_str(), what.c_str());
-  std::fflush(stderr);
-}
-
 Json run_case(const Case& c, const Options& o, const Progress& progress) {
   Json j;
   j["mesh"] = c.name;
@@ -682,7 +568,7 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
   Json methods = Json::object();
   for (std::size_t mi = 0; mi < o.methods.size(); ++mi)
     methods[o.methods[mi]] = method_medians(cr.results[mi], cr.runs[mi]);
-  walk_ratios(cr, methods, j);
+  walk_ratios(cr.walk, methods, j);
   if (!cr.deterministic) j["nondeterministic"] = true;
   write_view_page(c, mesh, cr, o, j, progress);
   fit_methods(mesh, cr, o, methods, progress);

@@ -1,4 +1,5 @@
 /// \file Motorcycle_graph.h
+/// \ingroup PkgQmpPipeline
 /// The staged partitioning algorithm, in the style of `CGAL::Variational_shape_approximation`:
 /// construct on a mesh, run the stages one by one, read the paths and the partition.
 ///
@@ -14,63 +15,37 @@
 /// \endcode
 ///
 /// `partition_quad_mesh()` runs the stages of each method in one call. The class holds the state
-/// (the mesh's compact connectivity, the paths; the points are read from the mesh, through its
-/// vertex point map, not copied) and calls the steps, each whole in the header named after it:
-/// dihedral_angles.h, speed_control.h, feature_curves.h, cut_non_disk_regions.h, path_flipping.h,
-/// remove_flat_paths.h, path_cost.h.
+/// (`internal::Partition_state`: the compact connectivity, the paths; the points are read from the
+/// mesh, not copied), runs each step from the header named after it, and hands out the public
+/// types of partition_types.h (doc/architecture.md draws the layers).
 #ifndef QMP_MOTORCYCLE_GRAPH_H
 #define QMP_MOTORCYCLE_GRAPH_H
 
 #include <qmp/cut_non_disk_regions.h>
 #include <qmp/dihedral_angles.h>
 #include <qmp/feature_curves.h>
-#include <qmp/internal/Flat_path_remover.h>
-#include <qmp/internal/Patch_analysis.h>
-#include <qmp/internal/Path_flipper.h>
-#include <qmp/internal/Quad_topology.h>
-#include <qmp/internal/Region_cutter.h>
-#include <qmp/internal/Tracing_engine.h>
-#include <qmp/internal/Tracing_state.h>
+#include <qmp/internal/Partition_state.h>
+#include <qmp/is_structured_partition.h>
 #include <qmp/motorcycle_tracing.h>
 #include <qmp/parameters.h>
+#include <qmp/partition_types.h>
 #include <qmp/path_cost.h>
 #include <qmp/path_flipping.h>
 #include <qmp/remove_flat_paths.h>
 #include <qmp/speed_control.h>
 #include <qmp/validate_quad_mesh.h>
 
-#include <CGAL/Bbox_3.h>
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
-#include <algorithm>
-#include <cmath>
-#include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace qmp {
 
-/// Counts describing a partition.
-struct Partition_statistics {
-  std::size_t patches = 0;
-  std::size_t t_junctions = 0;     ///< regular interior vertices with exactly three path edges
-  std::size_t plus_junctions = 0;  ///< regular interior vertices with four path edges
-  std::size_t paths = 0;
-  std::size_t cut_paths = 0;
-  std::size_t traced_edges = 0;
-  std::size_t extraordinary_vertices = 0;
-};
-
-/// How much of the feature weight the paths follow: feature edges are those with theta > rho.
-struct Feature_coverage {
-  double covered = 0;             ///< sum of theta over feature edges on paths / over all feature edges
-  std::size_t feature_edges = 0;  ///< number of feature edges
-  std::size_t covered_edges = 0;  ///< number of feature edges on paths
-};
-
+/// \ingroup PkgQmpPipeline
 /// \tparam FaceGraph a model of `FaceGraph` (e.g. `CGAL::Surface_mesh`, `CGAL::Polyhedron_3`)
 /// \tparam VertexPointMap a readable vertex property map with a 3D point value type
 /// \tparam GeomTraits a model of `Kernel` (default: the kernel of the point type)
@@ -88,10 +63,7 @@ class Motorcycle_graph {
   using Point_3 = typename GeomTraits::Point_3;
   /// What `point()` returns: a const reference to the point in the mesh when the vertex point map
   /// gives references (as `CGAL::Surface_mesh`'s does), else the point by value.
-  using Point_reference = std::conditional_t<
-      std::is_reference_v<decltype(get(std::declval<const VertexPointMap&>(), std::declval<vertex_descriptor>()))>,
-      const typename boost::property_traits<VertexPointMap>::value_type&,
-      typename boost::property_traits<VertexPointMap>::value_type>;
+  using Point_reference = typename internal::Partition_state<FaceGraph, VertexPointMap, GeomTraits>::Point_reference;
 
   /// A feature curve: its vertices (for type 2 the extraordinary end first; a closed curve repeats
   /// its first vertex at the end) and its type.
@@ -128,71 +100,38 @@ class Motorcycle_graph {
   /// \throws Invalid_mesh_error if `g` is not a valid quad mesh (and `validate_input` is `true`).
   template <typename NamedParameters = parameters::Default_named_parameters>
   explicit Motorcycle_graph(const FaceGraph& g, const NamedParameters& np = parameters::default_values())
-      : graph_(g),
-        vpm_(CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, CGAL::internal_np::vertex_point),
-                                                get_const_property_map(CGAL::vertex_point, g))),
-        traits_(CGAL::parameters::choose_parameter<GeomTraits>(
-            CGAL::parameters::get_parameter(np, CGAL::internal_np::geom_traits))),
-        state_(internal::Quad_topology()) {
-    if (CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::validate_input), true))
-      validate_quad_mesh(g, np);
-    vim_ = CGAL::get_initialized_vertex_index_map(g);
-    const auto fim = CGAL::get_initialized_face_index_map(g);
-    const auto him = CGAL::get_initialized_halfedge_index_map(g);
-    topology_ = internal::build_quad_topology(g, vim_, fim, him, halfedges_);
-    // with the mesh's own indices, number i is the element of index i: no tables of descriptors
-    own_indices_ = internal::uses_own_indices(g, vim_, fim, him);
-    if (!own_indices_) {
-      vertices_.assign(num_vertices(g), vertex_descriptor());
-      for (vertex_descriptor v : vertices(g)) vertices_[get(vim_, v)] = v;
-      faces_.assign(num_faces(g), face_descriptor());
-      for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
-    }
-    state_ = internal::Tracing_state(topology_);
-  }
+      : s_(validated(g, np), np) {}
 
   /// \name Stages
   /// @{
 
   /// Places one particle on each non-border edge of every extraordinary vertex (interior vertex of
   /// valence != 4, border vertex of valence >= 4); extraordinary vertices count as traced from the
-  /// start. Returns the number of particles placed.
+  /// start (motorcycle_tracing.h). Returns the number of particles placed.
   std::size_t add_extraordinary_seeds() {
-    paths_changed();
-    seeded_ = true;
-    std::size_t placed = 0;
-    for (int v = 0; v < topology_.number_of_vertices(); ++v) {
-      if (!topology_.is_extraordinary(v)) continue;
-      state_.set_vertex_time(v, 0.);
-      int h = topology_.out[v];
-      for (int k = 0; k < topology_.valence[v]; ++k, h = topology_.next_around_source(h)) {
-        if (topology_.is_border_edge(h >> 1)) continue;
-        const int p = state_.new_path(v, Path_kind::extraordinary, 0.);
-        pending_.push_back({p, h});
-        ++placed;
-      }
-    }
-    return placed;
+    s_.patches.invalidate();
+    s_.seeded = true;
+    return internal::place_extraordinary_seeds(s_.topology, s_.tracing, s_.pending);
   }
 
   /// Moves every placed particle with the speed policy `speed` until all have stopped:
   /// `Constant_speed` (default) gives the canonical motorcycle graph, `Dihedral_speed` the paper's
   /// speed control, `speed_from_map(m)` a speed per edge of the caller's (see speed_control.h).
   void trace(const Constant_speed& speed = Constant_speed()) {
-    travel_time_.clear();
-    std::vector<double>().swap(length_);
-    run_engine(speed);
+    s_.travel_time.clear();
+    std::vector<double>().swap(s_.length);
+    s_.run_engine(speed);
   }
   void trace(const Dihedral_speed& speed) {
-    travel_time_ = internal::dihedral_travel_times(take_edge_lengths(), dihedral_angles(), speed);
-    run_engine(internal::Time_table_speed{&travel_time_});
+    s_.travel_time = internal::dihedral_travel_times(s_.take_edge_lengths(), dihedral_angles(), speed);
+    s_.run_engine(internal::Time_table_speed{&s_.travel_time});
   }
   template <typename EdgeSpeedMap>
   void trace(const Edge_speed_map<EdgeSpeedMap>& speed) {
-    travel_time_ = internal::mapped_travel_times(take_edge_lengths(), [&](int e) {
-      return static_cast<double>(get(speed.map, edge(halfedge_of(2 * e), graph_)));
+    s_.travel_time = internal::mapped_travel_times(s_.take_edge_lengths(), [&](int e) {
+      return static_cast<double>(get(speed.map, edge(s_.numbering.halfedge(2 * e), s_.graph)));
     });
-    run_engine(internal::Time_table_speed{&travel_time_});
+    s_.run_engine(internal::Time_table_speed{&s_.travel_time});
   }
 
   /// Extracts the feature curves (feature_curves.h) and adds them as paths traced from the start,
@@ -213,22 +152,18 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
     const internal::Feature_curve_parameters options = internal::Feature_curve_parameters::from(np);
-    paths_changed();
+    s_.patches.invalidate();
     const std::vector<internal::Feature_curve_record> curves = internal::extract_feature_curves(
-        topology_, feature_edges(options.rho), dihedral_angles(), edge_lengths(), bounding_box_diagonal(), options);
-    internal::add_feature_curve_paths(topology_, state_, curves, pending_);
+        s_.topology, feature_edges(options.rho), dihedral_angles(), s_.edge_lengths(),
+        internal::bounding_box_diagonal(s_.topology.number_of_vertices(), s_.vertex_points(), s_.traits), options);
+    internal::add_feature_curve_paths(s_.topology, s_.tracing, curves, s_.pending);
     std::vector<Feature_curve> result;
     for (const internal::Feature_curve_record& c : curves) {
-      Feature_curve fc{{}, c.type};
-      for (int v : c.vertices) fc.vertices.push_back(vertex(v));
-      result.push_back(std::move(fc));
+      result.push_back(Feature_curve{s_.vertices(c.vertices), c.type});
+      s_.feature_curves.push_back({c.vertices, c.type});
     }
-    feature_curves_.insert(feature_curves_.end(), curves.begin(), curves.end());
     return result;
   }
-
-  /// The feature curves added by `add_feature_curves()`, in the internal numbering.
-  const std::vector<internal::Feature_curve_record>& feature_curve_records() const { return feature_curves_; }
 
   /// Flat path removal (remove_flat_paths.h) on the current paths, with the speeds of the last
   /// `trace()` for the paths it resumes.
@@ -243,31 +178,25 @@ class Motorcycle_graph {
   template <typename NamedParameters = parameters::Default_named_parameters>
   Removal_statistics remove_flat_paths(const NamedParameters& np = parameters::default_values()) {
     const internal::Removal_parameters options = internal::Removal_parameters::from(np);
-    paths_changed();
-    auto kink = [this, &options](int v, int h) {
-      return internal::boundary_kink(topology_, vertex_points(), v, h, options.smooth_angle, traits_);
-    };
-    const Removal_statistics stats = with_speed_policy([&](const auto& speed) {
-      using Flipper = internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order>;
-      Flipper flipper(topology_, state_, dihedral_angles(), speed, Seed_order{this}, options.cost);
-      return internal::Flat_path_remover<std::decay_t<decltype(speed)>, Seed_order>(topology_, state_, flipper)
-          .run(options, kink);
+    s_.last_removal = s_.with_flipper(options.cost, [&](auto& flipper) {
+      using Flipper = std::decay_t<decltype(flipper)>;
+      return internal::Flat_path_remover<typename Flipper::Speed, Seed_order>(s_.topology, s_.tracing, flipper)
+          .run(options, s_.vertex_points(), s_.traits);
     });
-    drop_empty_paths();
-    last_removal_ = stats;
-    return stats;
+    return s_.last_removal;
   }
 
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
-    paths_changed();
-    if (state_.paths.empty() && pending_.empty() && feature_curves_.empty() && !seeded_) return;  // nothing to clear
-    state_.reset();  // in place: a new state beside the old one would hold both for a moment
-    pending_.clear();
-    feature_curves_.clear();
-    seeded_ = false;
-    last_flip_ = Flip_statistics();
-    last_removal_ = Removal_statistics();
+    s_.patches.invalidate();
+    if (s_.tracing.paths.empty() && s_.pending.empty() && s_.feature_curves.empty() && !s_.seeded)
+      return;            // nothing to clear
+    s_.tracing.reset();  // in place: a new state beside the old one would hold both for a moment
+    s_.pending.clear();
+    s_.feature_curves.clear();
+    s_.seeded = false;
+    s_.last_flip = Flip_statistics();
+    s_.last_removal = Removal_statistics();
   }
 
   /// The PF operation alone, at the vertex `position` (>= 1) of path `path`: truncates the path
@@ -275,10 +204,10 @@ class Motorcycle_graph {
   /// false, changing nothing, if it is no PF operation (the path ends at an extraordinary vertex) or
   /// its result would not be a structured partition. Path indices are kept.
   bool flip(std::size_t path, std::size_t position) {
-    paths_changed();
-    return with_speed_policy([&](const auto& speed) {
+    s_.patches.invalidate();
+    return s_.with_speed_policy([&](const auto& speed) {
       internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(
-          topology_, state_, dihedral_angles(), speed, Seed_order{this}, internal::Path_cost());
+          s_.topology, s_.tracing, dihedral_angles(), speed, s_.seed_order(), internal::Path_cost());
       return flipper.flip(static_cast<int>(path), static_cast<int>(position));
     });
   }
@@ -299,78 +228,57 @@ class Motorcycle_graph {
   Flip_statistics flip_paths(const NamedParameters& np = parameters::default_values(),
                              const OnFlip& on_flip = OnFlip()) {
     const internal::Flip_parameters options = internal::Flip_parameters::from(np);
-    paths_changed();
-    const Flip_statistics stats = with_speed_policy([&](const auto& speed) {
-      internal::Path_flipper<std::decay_t<decltype(speed)>, Seed_order> flipper(topology_, state_, dihedral_angles(),
-                                                                                speed, Seed_order{this}, options.cost);
+    s_.last_flip = s_.with_flipper(options.cost, [&](auto& flipper) {
       // each applied operation changes the paths: labels that `on_flip` asks for are of that step
-      auto seen = [this, &on_flip](const Flip_step& step) {
-        paths_changed();
+      return flipper.run(options, [this, &on_flip](const Flip_step& step) {
+        s_.patches.invalidate();
         on_flip(step);
-      };
-      return flipper.run(options, seen);
+      });
     });
-    drop_empty_paths();
-    last_flip_ = stats;
-    return stats;
+    return s_.last_flip;
   }
 
   /// Cuts every region that is not an m x n grid disk with extra straight paths (kind
   /// `Path_kind::cut`); see `cut_non_disk_regions.h`. Returns the number of paths added.
   /// \throws Partition_failure if some region cannot be cut (not observed on any test mesh).
   std::size_t cut_non_disk_regions() {
-    paths_changed();
-    const Vertex_points points = vertex_points();
-    auto vertex_less = [this, points](int a, int b) {
-      const CGAL::Comparison_result c = traits_.compare_xyz_3_object()(points[a], points[b]);
-      return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
-    };
-    auto farther = [this, points, &vertex_less](int origin, int a, int b) {  // a farther from origin than b
-      const CGAL::Comparison_result c = traits_.compare_distance_3_object()(points[origin], points[a], points[b]);
-      return c != CGAL::EQUAL ? c == CGAL::LARGER : vertex_less(a, b);
-    };
-    const std::size_t added = internal::cut_non_disk_regions(topology_, state_, Seed_order{this}, vertex_less, farther);
-    drop_empty_paths();
+    s_.patches.invalidate();
+    const std::size_t added = internal::cut_non_disk_regions_in_point_order(s_.topology, s_.tracing, s_.seed_order(),
+                                                                            s_.vertex_points(), s_.traits);
+    s_.drop_empty_paths();
     return added;
   }
   /// @}
 
   /// \name Results
   /// @{
-  std::size_t number_of_paths() const { return state_.paths.size(); }
+  std::size_t number_of_paths() const { return s_.tracing.paths.size(); }
 
   Path path(std::size_t i) const {
-    const internal::Path_record& r = state_.paths[i];
-    Path p{{}, r.kind, r.end};
-    p.vertices.reserve(r.vertices.size());
-    for (int v : r.vertices) p.vertices.push_back(vertex(v));
-    return p;
+    const internal::Path_record& r = s_.tracing.paths[i];
+    return Path{s_.vertices(r.vertices), r.kind, r.end};
   }
 
   /// Every path with at least one edge (a single `flip()` can leave a path without edges, which
   /// the stages drop).
   std::vector<Path> paths() const {
     std::vector<Path> result;
-    result.reserve(number_of_paths());
     for (std::size_t i = 0; i < number_of_paths(); ++i)
-      if (state_.paths[i].number_of_edges() > 0) result.push_back(path(i));
+      if (s_.tracing.paths[i].number_of_edges() > 0) result.push_back(path(i));
     return result;
   }
 
-  /// Writes, for each edge, the index of its path, or -1 (as `std::size_t(-1)` for unsigned
-  /// value types) for an edge on no path.
-  template <typename EdgePathMap>
-  void output_edge_paths(EdgePathMap edge_path) const {
-    using Value = typename boost::property_traits<EdgePathMap>::value_type;
-    for (int e = 0; e < topology_.number_of_edges(); ++e)
-      put(edge_path, edge(halfedge_of(2 * e), graph_), static_cast<Value>(state_.edge_path[e]));
-  }
+  /// Every path by vertex indices, path `i` at position `i` (as `path_cost(i)` numbers them).
+  std::vector<Indexed_path> indexed_paths() const { return internal::indexed_paths(s_.tracing); }
+
+  /// The feature curves added by `add_feature_curves()`, by vertex indices.
+  const std::vector<Indexed_feature_curve>& feature_curve_records() const { return s_.feature_curves; }
 
   /// Writes `true` for the edges on a path, `false` for the others.
   template <typename EdgeIsConstrainedMap>
   void output_constrained_edges(EdgeIsConstrainedMap constrained) const {
-    for (int e = 0; e < topology_.number_of_edges(); ++e)
-      put(constrained, edge(halfedge_of(2 * e), graph_), state_.edge_path[e] != -1);
+    for (int e = 0; e < s_.topology.number_of_edges(); ++e)
+      put(constrained, edge(s_.numbering.halfedge(2 * e), s_.graph), s_.tracing.edge_path[e] != -1);
   }
 
   /// Writes, for each face, the index of its patch (0 to number of patches - 1, numbered in the
@@ -378,304 +286,110 @@ class Motorcycle_graph {
   template <typename FacePatchMap>
   std::size_t output_partition(FacePatchMap face_patch) const {
     using Value = typename boost::property_traits<FacePatchMap>::value_type;
-    std::vector<int> label;
-    const std::size_t n = patch_labels(label);
-    for (int f = 0; f < topology_.number_of_faces(); ++f) put(face_patch, face(f), static_cast<Value>(label[f]));
-    return n;
+    const std::vector<int>& label = s_.patches.labels(s_.topology, s_.tracing);
+    for (int f = 0; f < s_.topology.number_of_faces(); ++f) put(face_patch, face(f), static_cast<Value>(label[f]));
+    return s_.patches.count(s_.topology, s_.tracing);
   }
 
   /// The patch of each face, by face index; returns the number of patches.
   std::size_t patch_labels(std::vector<int>& label) const {
-    label = cached_labels();
-    return patch_count_;
+    label = s_.patches.labels(s_.topology, s_.tracing);
+    return s_.patches.count(s_.topology, s_.tracing);
   }
 
-  Partition_statistics statistics() const {
-    Partition_statistics s;
-    s.patches = patch_count();
-    s.paths = number_of_paths();
-    for (const internal::Path_record& p : state_.paths) {
-      if (p.kind == Path_kind::cut) ++s.cut_paths;
-      s.traced_edges += p.number_of_edges();
-    }
-    s.extraordinary_vertices = extraordinary_vertex_count();
-    // A junction has three or four path edges, so it is an end of a path edge: the path steps are
-    // walked instead of the mesh's vertices. Each vertex is counted at its smallest path edge, which
-    // is a step of one path only (an edge is on at most one path).
-    for (const internal::Path_record& p : state_.paths)
-      for (std::size_t k = 1; k < p.vertices.size(); ++k)
-        for (const int v : {p.vertices[k - 1], p.vertices[k]}) {
-          if (!topology_.is_regular_interior(v)) continue;
-          int traced = 0, smallest = topology_.number_of_edges(), h = topology_.out[v];
-          for (int i = 0; i < 4; ++i, h = topology_.next_around_source(h))
-            if (state_.edge_path[h >> 1] != -1) {
-              ++traced;
-              smallest = std::min(smallest, h >> 1);
-            }
-          if (traced < 3 || smallest != (topology_.halfedge(p.vertices[k - 1], p.vertices[k]) >> 1)) continue;
-          if (traced == 3) ++s.t_junctions;
-          if (traced == 4) ++s.plus_junctions;
-        }
-    return s;
+  /// The patch of each face, by face index, for the paths `paths` (vertex indices, as a
+  /// `Partition_recorder` snapshot holds them) instead of the current ones.
+  std::vector<int> patch_labels(const std::vector<Path_snapshot>& paths) const {
+    return internal::patch_labels_of(s_.topology, paths);
+  }
+
+  Partition_statistics statistics() const { return s_.statistics(); }
+
+  /// The partition checker (is_structured_partition.h) on the current patches and paths.
+  Partition_check check() const {
+    return internal::check_with_paths(s_.topology, s_.patches.labels(s_.topology, s_.tracing), s_.tracing);
   }
 
   /// What the last `flip_paths()` and `remove_flat_paths()` did (zero if they did not run since
   /// the last `clear_paths()`).
-  const Flip_statistics& last_flip_statistics() const { return last_flip_; }
-  const Removal_statistics& last_removal_statistics() const { return last_removal_; }
+  const Flip_statistics& last_flip_statistics() const { return s_.last_flip; }
+  const Removal_statistics& last_removal_statistics() const { return s_.last_removal; }
 
-  bool is_extraordinary(vertex_descriptor v) const { return topology_.is_extraordinary(index(v)); }
+  bool is_extraordinary(vertex_descriptor v) const { return s_.topology.is_extraordinary(index(v)); }
+
+  /// The indices of the extraordinary vertices, increasing (found on first use: the paths do not
+  /// change them).
+  const std::vector<std::size_t>& extraordinary_vertices() const { return s_.extraordinary_vertices(); }
 
   /// theta(e) of every edge, by edge index (computed on first use; see dihedral_angles.h).
-  const std::vector<double>& dihedral_angles() const {
-    if (theta_.empty() && topology_.number_of_edges() > 0) {
-      theta_ = internal::dihedral_angles(topology_, face_normals(), traits_);
-      std::vector<typename GeomTraits::Vector_3>().swap(normals_);
-    }
-    return theta_;
-  }
+  const std::vector<double>& dihedral_angles() const { return s_.theta(); }
 
   /// F(W) of path `i` (path_cost.h); named parameters `alpha` and `epsilon` as for `qmp::path_cost()`.
   template <typename NamedParameters = parameters::Default_named_parameters>
   double path_cost(std::size_t i, const NamedParameters& np = parameters::default_values()) const {
-    return internal::Path_cost::from(np)(topology_, state_.paths[i], dihedral_angles());
+    return internal::Path_cost::from(np)(s_.topology, s_.tracing.paths[i], dihedral_angles());
   }
 
   /// G_W, the sum of F(W) over the paths.
   template <typename NamedParameters = parameters::Default_named_parameters>
   double cost(const NamedParameters& np = parameters::default_values()) const {
-    return internal::Path_cost::from(np)(topology_, state_.paths, dihedral_angles());
+    return internal::Path_cost::from(np)(s_.topology, s_.tracing.paths, dihedral_angles());
   }
 
   /// The share of the feature weight on paths; feature edges have theta > `rho` (named parameter,
   /// default 0.4), decided with `dihedral_angle_exceeds()` on the face normals.
   template <typename NamedParameters = parameters::Default_named_parameters>
   Feature_coverage feature_coverage(const NamedParameters& np = parameters::default_values()) const {
-    const double rho = CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::rho), 0.4);
-    const std::vector<char>& sharp = feature_edges(rho, true);  // first: its normals then serve theta
-    const std::vector<double>& theta = dihedral_angles();
-    Feature_coverage c;
-    double total = 0, on_paths = 0;
-    for (int e = 0; e < topology_.number_of_edges(); ++e) {
-      if (!sharp[e]) continue;
-      ++c.feature_edges;
-      total += theta[e];
-      if (state_.edge_path[e] != -1) {
-        ++c.covered_edges;
-        on_paths += theta[e];
-      }
-    }
-    c.covered = total > 0 ? on_paths / total : 1.0;
-    return c;
+    const double rho =
+        CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::rho), defaults::rho);
+    const std::vector<char>& sharp = feature_edges(rho);  // first: its normals then serve theta
+    return internal::feature_coverage(s_.topology, sharp, dihedral_angles(), s_.tracing.edge_path);
   }
 
-  /// Whether edge `e` (internal index) has a dihedral angle above `rho`, by an exact predicate.
+  /// Whether edge `e` (edge index) has a dihedral angle above `rho`, by an exact predicate.
   bool is_feature_edge(int e, double rho) const {
-    return internal::is_sharp_edge(topology_, vertex_points(), e, rho, traits_);
+    return internal::is_sharp_edge(s_.topology, s_.vertex_points(), e, rho, s_.traits);
   }
 
   /// `is_feature_edge(e, rho)` of every edge, by edge index (1 for a feature edge); computed on
   /// first use for a given `rho` and kept until it is asked for another. Asked before
   /// `dihedral_angles()`, the face normals they are decided on are kept for the angles: one pass
   /// over the faces serves both.
-  const std::vector<char>& feature_edges(double rho) const { return feature_edges(rho, true); }
+  const std::vector<char>& feature_edges(double rho) const {
+    return s_.angles.sharp(s_.topology, s_.vertex_points(), rho, s_.traits);
+  }
+
+  /// The feature edges for `rho` (`feature_edges()`), each as the indices of its two vertices.
+  std::vector<std::pair<int, int>> feature_edge_vertices(double rho) const {
+    return internal::edge_vertex_pairs(s_.topology, feature_edges(rho));
+  }
   /// @}
 
-  /// \name Access to the internal numbering (vertex and face indices of the index maps)
+  /// \name Access to the numbering (vertex and face indices of the index maps)
   /// @{
-  const internal::Quad_topology& topology() const { return topology_; }
-  const internal::Tracing_state& tracing_state() const { return state_; }
-  vertex_descriptor vertex(int i) const {
-    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
-      if (own_indices_) return vertex_descriptor(static_cast<typename FaceGraph::size_type>(i));
-    return vertices_[i];
-  }
-  face_descriptor face(int i) const {
-    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
-      if (own_indices_) return face_descriptor(static_cast<typename FaceGraph::size_type>(i));
-    return faces_[i];
-  }
+  vertex_descriptor vertex(int i) const { return s_.vertex(i); }
+  face_descriptor face(int i) const { return s_.numbering.face(i); }
   /// The point of vertex `i`, read from the mesh through the vertex point map.
-  Point_reference point(int i) const { return get(vpm_, vertex(i)); }
-  int index(vertex_descriptor v) const { return static_cast<int>(get(vim_, v)); }
-  const GeomTraits& geom_traits() const { return traits_; }
+  Point_reference point(int i) const { return s_.point(i); }
+  int index(vertex_descriptor v) const { return static_cast<int>(get(s_.vim, v)); }
+  const GeomTraits& geom_traits() const { return s_.traits; }
+  /// The engines' compact connectivity and tracing state: for the step headers and the tests of
+  /// the engines, not an interface (their types are internal and change without notice).
+  const internal::Quad_topology& topology() const { return s_.topology; }
+  const internal::Tracing_state& tracing_state() const { return s_.tracing; }
   /// @}
 
  private:
-  // The points by vertex index, read from the mesh (`points[v]`): what the geometric steps take,
-  // in place of a copy of every point.
-  struct Vertex_points {
-    const Motorcycle_graph* mg;
-    Point_reference operator[](int i) const { return mg->point(i); }
-  };
-  Vertex_points vertex_points() const { return Vertex_points{this}; }
+  using Seed_order = typename internal::Partition_state<FaceGraph, VertexPointMap, GeomTraits>::Seed_order;
 
-  // Which of two particles meeting head-on inside an edge, having entered it at the same time,
-  // keeps the edge: the one whose seed comes first in lexicographic order of points (then of the
-  // other end of the seed edge), so that the choice does not depend on the numbering.
-  struct Seed_order {
-    const Motorcycle_graph* mg;
-    bool operator()(int a, int b) const {
-      const internal::Path_record &pa = mg->state_.paths[a], &pb = mg->state_.paths[b];
-      auto cmp = mg->traits_.compare_xyz_3_object();
-      CGAL::Comparison_result c = cmp(mg->point(pa.seed()), mg->point(pb.seed()));
-      if (c == CGAL::EQUAL)
-        c = cmp(mg->point(mg->topology_.target[pa.first_halfedge]), mg->point(mg->topology_.target[pb.first_halfedge]));
-      return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
-    }
-  };
-
-  template <typename SpeedPolicy>
-  void run_engine(const SpeedPolicy& speed) {
-    paths_changed();
-    const Seed_order seed_order{this};
-    internal::Tracing_engine<SpeedPolicy, Seed_order> engine(topology_, state_, speed, seed_order);
-    engine.reserve(pending_.size());
-    for (const internal::Pending_particle& p : pending_)
-      engine.launch(p.path, p.halfedge, typename SpeedPolicy::Time(0));
-    pending_.clear();
-    engine.run();
-    drop_empty_paths();
+  template <typename NamedParameters>
+  static const FaceGraph& validated(const FaceGraph& g, const NamedParameters& np) {
+    if (CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::validate_input), true))
+      validate_quad_mesh(g, np);
+    return g;
   }
 
-  // Calls f with the speed policy of the last trace(), which the re-tracing of path flipping and
-  // flat path removal must use.
-  template <typename F>
-  auto with_speed_policy(F&& f) {
-    if (travel_time_.empty()) return f(Constant_speed());
-    return f(internal::Time_table_speed{&travel_time_});
-  }
-
-  // The length of the diagonal of the points' bounding box: the model's scale, to which the
-  // feature-curve tests measure lengths.
-  double bounding_box_diagonal() const {
-    if (topology_.number_of_vertices() == 0) return 0;
-    auto bbox = traits_.construct_bbox_3_object();
-    CGAL::Bbox_3 b = bbox(point(0));
-    for (int v = 0; v < topology_.number_of_vertices(); ++v) b += bbox(point(v));
-    return std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
-                     CGAL::square(b.zmax() - b.zmin()));
-  }
-
-  // Euclidean edge lengths, by edge index, computed on first use: the feature curves measure
-  // with them, then the speed-controlled trace turns them into its crossing times
-  // (`take_edge_lengths()`), so that they are not kept beside the times for the rest of the run.
-  const std::vector<double>& edge_lengths() const {
-    if (length_.empty() && topology_.number_of_edges() > 0)
-      length_ = internal::edge_lengths(topology_, vertex_points());
-    return length_;
-  }
-  std::vector<double> take_edge_lengths() {
-    edge_lengths();
-    return std::move(length_);
-  }
-
-  // The patch of each face for the current paths, flooded once per change of the paths and kept
-  // (`patch_labels()`, the tool's output; the statistics count the patches without them).
-  const std::vector<int>& cached_labels() const {
-    if (!labels_valid_) {
-      patch_count_ = static_cast<std::size_t>(internal::label_regions(
-          topology_, [this](int e) { return topology_.is_border_edge(e) || state_.edge_path[e] != -1; }, labels_));
-      labels_valid_ = patch_count_valid_ = true;
-    }
-    return labels_;
-  }
-
-  // The paths changed: the patches are to be counted, and flooded, again.
-  void paths_changed() { labels_valid_ = patch_count_valid_ = false; }
-
-  // The number of patches, once per change of the paths: from the labels when they are flooded
-  // already, else counted on the boundary loops of the paths (`internal::count_regions()`), which
-  // visits the faces of the regions that may not be grid disks only; a flood of the whole mesh when
-  // the loops cannot tell. (The recorder's snapshot, the stages' result and the tool all ask.)
-  std::size_t patch_count() const {
-    if (!patch_count_valid_) {
-      const int n = internal::count_regions(topology_, state_);
-      if (n >= 0) {
-        patch_count_ = static_cast<std::size_t>(n);
-        patch_count_valid_ = true;
-      } else {
-        cached_labels();
-      }
-    }
-    return patch_count_;
-  }
-
-  // The extraordinary vertices of the mesh, counted on first use (the paths do not change them).
-  std::size_t extraordinary_vertex_count() const {
-    if (extraordinary_count_ == std::size_t(-1)) {
-      extraordinary_count_ = 0;
-      for (int v = 0; v < topology_.number_of_vertices(); ++v) extraordinary_count_ += topology_.is_extraordinary(v);
-    }
-    return extraordinary_count_;
-  }
-
-  // The face normals that the dihedral angles and the feature edges are computed from. They are
-  // released once used, except when the feature edges are computed before the dihedral angles
-  // (`feature_coverage()`, and the fc pipeline's first stage): then one pass over the faces serves both.
-  const std::vector<typename GeomTraits::Vector_3>& face_normals() const {
-    if (normals_.empty()) normals_ = internal::face_normals(topology_, vertex_points(), traits_);
-    return normals_;
-  }
-  const std::vector<char>& feature_edges(double rho, bool keep_normals_for_theta) const {
-    if (sharp_rho_ != rho || sharp_.size() != static_cast<std::size_t>(topology_.number_of_edges())) {
-      sharp_ = internal::sharp_edges(topology_, face_normals(), rho, traits_);
-      sharp_rho_ = rho;
-    }
-    if (!keep_normals_for_theta || !theta_.empty()) std::vector<typename GeomTraits::Vector_3>().swap(normals_);
-    return sharp_;
-  }
-
-  halfedge_descriptor halfedge_of(int h) const {
-    if constexpr (internal::Is_surface_mesh<FaceGraph>::value)
-      if (own_indices_) return halfedge_descriptor(static_cast<typename FaceGraph::size_type>(h));
-    return halfedges_[h];
-  }
-
-  // Paths that never crossed an edge (their first edge went to another path) carry nothing.
-  void drop_empty_paths() {
-    paths_changed();
-    std::vector<int> new_id(state_.paths.size(), -1);
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < state_.paths.size(); ++i) {
-      if (state_.paths[i].number_of_edges() == 0) continue;
-      new_id[i] = static_cast<int>(kept);
-      if (kept != i) state_.paths[kept] = std::move(state_.paths[i]);
-      ++kept;
-    }
-    if (kept == state_.paths.size()) return;
-    state_.paths.resize(kept);
-    for (int& p : state_.edge_path)
-      if (p != -1) p = new_id[p];
-  }
-
-  const FaceGraph& graph_;
-  VertexPointMap vpm_;
-  GeomTraits traits_;
-  internal::Quad_topology topology_;
-  internal::Tracing_state state_;
-  std::vector<halfedge_descriptor> halfedges_;  // by halfedge number, vertices_ and faces_ by index,
-                                                // all three empty with the mesh's own indices
-  bool own_indices_ = false;
-  std::vector<vertex_descriptor> vertices_;
-  std::vector<face_descriptor> faces_;
-  std::vector<internal::Pending_particle> pending_;
-  typename CGAL::GetInitializedVertexIndexMap<FaceGraph>::const_type vim_;
-  std::vector<double> travel_time_;                             // per edge, of the last trace; empty for Constant_speed
-  mutable std::vector<double> theta_;                           // dihedral angles, on first use
-  mutable std::vector<double> length_;                          // edge lengths, from first use to the next trace()
-  mutable std::vector<char> sharp_;                             // feature edges for sharp_rho_, on first use
-  mutable std::vector<typename GeomTraits::Vector_3> normals_;  // face normals, while in use (face_normals())
-  mutable double sharp_rho_ = -1;
-  mutable std::vector<int> labels_;      // patch of each face, valid while labels_valid_
-  mutable std::size_t patch_count_ = 0;  // number of patches, valid while patch_count_valid_
-  mutable bool labels_valid_ = false;
-  mutable bool patch_count_valid_ = false;
-  mutable std::size_t extraordinary_count_ = std::size_t(-1);  // extraordinary_vertex_count(), on first use
-  std::vector<internal::Feature_curve_record> feature_curves_;
-  bool seeded_ = false;
-  Flip_statistics last_flip_;
-  Removal_statistics last_removal_;  // extraordinary vertices marked traced, which clear_paths() must undo
+  internal::Partition_state<FaceGraph, VertexPointMap, GeomTraits> s_;
 };
 
 }  // namespace qmp

@@ -1,4 +1,5 @@
 /// \file Partition_recorder.h
+/// \ingroup PkgQmpPipeline
 /// A visitor of `partition_quad_mesh()` / `run_partition_stages()` that records each stage: its wall
 /// time and, after each stage that leaves a complete set of paths (trace, cut, flip, removal), a
 /// snapshot of the partition: its counts, G_W, feature coverage and, on request, its paths. These
@@ -20,6 +21,7 @@
 #include <qmp/Motorcycle_graph.h>
 #include <qmp/parameters.h>
 #include <qmp/partition_quad_mesh.h>
+#include <qmp/partition_types.h>
 
 #include <CGAL/Named_function_parameters.h>
 
@@ -28,14 +30,6 @@
 #include <vector>
 
 namespace qmp {
-
-/// A path as a snapshot holds it: vertex indices (of the graph's vertex index map).
-struct Path_snapshot {
-  std::vector<std::size_t> vertices;
-  Path_kind kind;
-  Path_end end;
-  double cost;  ///< F(W)
-};
 
 /// One stage as `Partition_recorder` saw it.
 struct Stage_record {
@@ -120,7 +114,7 @@ class Partition_recorder : public Default_partition_visitor {
     r.coverage = mg.feature_coverage(parameters::rho(rho_));  // first: the normals serve both
     r.cost = mg.cost(np);
     if (!keep_paths_) return;
-    const auto& paths = mg.tracing_state().paths;
+    const std::vector<Indexed_path> paths = mg.indexed_paths();
     r.paths.reserve(paths.size());
     for (std::size_t i = 0; i < paths.size(); ++i) {
       Path_snapshot p{
@@ -146,7 +140,7 @@ class Partition_recorder : public Default_partition_visitor {
   }
 
   internal::Path_cost cost_;
-  double rho_ = 0.4;
+  double rho_ = defaults::rho;
   internal::Removal_parameters removal_;
   bool keep_paths_ = false, removal_variant_ = false;
   std::chrono::steady_clock::time_point start_;

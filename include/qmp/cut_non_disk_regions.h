@@ -1,4 +1,5 @@
 /// \file cut_non_disk_regions.h
+/// \ingroup PkgQmpCut
 /// Cutting the regions that tracing leaves as non-disks.
 ///
 /// The motorcycle graph of a mesh with handles, or with a border loop that no extraordinary vertex
@@ -28,11 +29,12 @@
 /// (`internal::regions_to_analyse()`): a loop with four convex corners and nothing else is a grid disk
 /// without visiting its faces, so a partition whose regions are all grid disks costs its paths and one
 /// pass over the vertices, not the faces of the mesh.
+///
+/// The cutter is `internal::cut_non_disk_regions()` (internal/Region_cutter.h), with the canonical
+/// orders of the mesh's points (`internal::cut_non_disk_regions_in_point_order()`), run by
+/// `Motorcycle_graph::cut_non_disk_regions()`.
 #ifndef QMP_CUT_NON_DISK_REGIONS_H
 #define QMP_CUT_NON_DISK_REGIONS_H
-
-// The cutter itself is `internal::cut_non_disk_regions()` (internal/Region_cutter.h), run by
-// `Motorcycle_graph::cut_non_disk_regions()`.
 
 #include <qmp/internal/Region_cutter.h>
 

@@ -1,4 +1,5 @@
 /// \file exceptions.h
+/// \ingroup PkgQmpTypes
 /// The exceptions of qmp.
 #ifndef QMP_EXCEPTIONS_H
 #define QMP_EXCEPTIONS_H

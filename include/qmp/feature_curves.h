@@ -1,4 +1,5 @@
 /// \file feature_curves.h
+/// \ingroup PkgQmpFeatures
 /// Feature curves (paper, section 4.3): straight chains of sharp edges, extracted and added to the
 /// tracing as seeds, so that every long feature curve lies on the partition boundaries.
 ///
@@ -27,7 +28,7 @@
 /// curves of half the length.
 ///
 /// Types, by their ends: type 1, both ends extraordinary; type 2, one; type 3, none; closed, a loop.
-/// Integration (`internal::add_feature_curve_paths()`, called by
+/// Integration (`internal::add_feature_curve_paths()` in internal/Feature_curves.h, called by
 /// `Motorcycle_graph::add_feature_curves()`): every curve becomes a path traced from the start (its vertices are traced
 /// at time 0, like extraordinary vertices); a particle continues straight from each end that stopped only because H
 /// ended there (type 2: from the ordinary end; type 3: from both ends, the second as a path of its own seeded at the
@@ -35,306 +36,27 @@
 #ifndef QMP_FEATURE_CURVES_H
 #define QMP_FEATURE_CURVES_H
 
-#include <qmp/internal/Quad_topology.h>
-#include <qmp/internal/Tracing_state.h>
-#include <qmp/parameters.h>
+#include <qmp/internal/Feature_curves.h>
+#include <qmp/partition_types.h>
 
-#include <CGAL/Named_function_parameters.h>
-
-#include <algorithm>
-#include <cmath>
-#include <numeric>
-#include <stdexcept>
-#include <string>
-#include <vector>
+#include <cstddef>
 
 namespace qmp {
 
-enum class Feature_curve_type { type1, type2, type3, closed };
-
-inline const char* to_string(Feature_curve_type t) {
-  switch (t) {
-    case Feature_curve_type::type1:
-      return "type1";
-    case Feature_curve_type::type2:
-      return "type2";
-    case Feature_curve_type::type3:
-      return "type3";
-    case Feature_curve_type::closed:
-      return "closed";
-  }
-  return "?";
+/// \ingroup PkgQmpFeatures
+/// The share of the feature edges' dihedral weight (edges with theta > `rho`, as
+/// `Motorcycle_graph::feature_coverage()` counts them) that lies on maximal straight chains of at
+/// least `min_edges` feature edges of the mesh of `mg` (a `Motorcycle_graph`): chains that pass only
+/// through regular interior vertices, straight on, as a path does. What a partition into straight
+/// paths can reasonably cover (a chain that bends or stops at an extraordinary vertex cannot be one
+/// path); it does not depend on the paths.
+template <typename MotorcycleGraph>
+double straight_chain_coverage(const MotorcycleGraph& mg, double rho, std::size_t min_edges) {
+  const std::vector<double>& theta = mg.dihedral_angles();
+  return internal::straight_chain_share(
+      mg.topology(), [&](int e) { return mg.is_feature_edge(e, rho); }, theta, min_edges);
 }
 
-namespace internal {
-
-/// The parameters of feature curve extraction, read from named parameters.
-struct Feature_curve_parameters {
-  double rho = 0.4;  // flatness threshold: an edge is sharp if theta > rho (radians)
-  // Lengths, as fractions of the bounding-box diagonal (the default): curves shorter than
-  // `feature_length` are discarded; tagging looks up to `tagging_distance` beside a curve.
-  double feature_length = 0.1;
-  double tagging_distance = 0.02;
-  // The paper's reading, when `tau` is given: curves of fewer than tau edges are discarded, tagging
-  // looks one quad beside a curve. `count_edges` says which reading applies.
-  bool count_edges = false;
-  std::size_t tau = 15;
-  bool tagging = true;  // drop the sharp edges running alongside a kept curve
-  // Tagging by length drops a run of parallel sharp edges only if it is less sharp than this share
-  // of the curve edges it faces: a shoulder of the same crease, not a character line of its own.
-  static constexpr double shoulder_ratio = 0.75;
-
-  template <typename NamedParameters>
-  static Feature_curve_parameters from(const NamedParameters& np) {
-    using CGAL::parameters::choose_parameter;
-    using CGAL::parameters::get_parameter;
-    using CGAL::parameters::is_default_parameter;
-    Feature_curve_parameters p;
-    p.rho = choose_parameter(get_parameter(np, internal_np::rho), p.rho);
-    p.feature_length = choose_parameter(get_parameter(np, internal_np::feature_length), p.feature_length);
-    p.tagging_distance = choose_parameter(get_parameter(np, internal_np::tagging_distance), p.tagging_distance);
-    constexpr bool tau_given = !is_default_parameter<NamedParameters, internal_np::tau_t>::value;
-    constexpr bool count_given = !is_default_parameter<NamedParameters, internal_np::count_edges_t>::value;
-    constexpr bool lengths_given = !is_default_parameter<NamedParameters, internal_np::feature_length_t>::value ||
-                                   !is_default_parameter<NamedParameters, internal_np::tagging_distance_t>::value;
-    static_assert(count_given || !(tau_given && lengths_given),
-                  "qmp: tau (lengths in edges) excludes feature_length and tagging_distance (lengths relative to "
-                  "the model), unless count_edges says which reading applies");
-    p.count_edges = choose_parameter(get_parameter(np, internal_np::count_edges), tau_given);
-    p.tau = choose_parameter(get_parameter(np, internal_np::tau), p.tau);
-    p.tagging = choose_parameter(get_parameter(np, internal_np::tagging), p.tagging);
-    if (!(p.feature_length >= 0 && p.feature_length <= 1))
-      throw std::invalid_argument(
-          "qmp: feature_length must be in [0, 1] (a fraction of the bounding-box diagonal), not " +
-          std::to_string(p.feature_length));
-    if (!(p.tagging_distance >= 0 && p.tagging_distance <= 1))
-      throw std::invalid_argument(
-          "qmp: tagging_distance must be in [0, 1] (a fraction of the bounding-box diagonal), not " +
-          std::to_string(p.tagging_distance));
-    return p;
-  }
-};
-
-/// A feature curve over the vertex numbering of a `Quad_topology`. For type 2 the extraordinary end
-/// comes first; a closed curve repeats its first vertex at the end.
-struct Feature_curve_record {
-  std::vector<int> vertices;
-  Feature_curve_type type = Feature_curve_type::type3;
-  bool free_first = false, free_last = false;  // the end stopped only because H ended there
-};
-
-/// Tagging by length, after the curve made of the halfedges `curve` (in order) is kept: drops from H
-/// the shoulders of the curve among the sharp edges that run parallel to it within `reach`. Across
-/// the strip of quads on each side of every curve edge, the edge opposite in each quad is parallel
-/// to the curve and the rungs between them measure the distance. The decision is taken per run of
-/// parallel sharp edges (beside consecutive curve edges, as many quads away, each touching the
-/// next): a run is a shoulder if it is less sharp, in sum, than `shoulder_ratio` of the curve edges
-/// it faces. Deciding edge by edge would break a parallel character line whose sharpness wavers
-/// around that share into pieces, each then too short to be kept.
-inline void tag_shoulders(const Quad_topology& m, const std::vector<int>& curve, const std::vector<double>& theta,
-                          const std::vector<double>& length, double reach, std::vector<char>& in_h) {
-  struct Parallel {
-    int position;  // of the curve edge faced
-    int edge;
-  };
-  std::vector<std::vector<Parallel>> rows;  // by the number of quads from the curve
-  auto touch = [&m](int e, int f) {
-    const int a = m.target[2 * e], b = m.target[2 * e + 1], c = m.target[2 * f], d = m.target[2 * f + 1];
-    return a == c || a == d || b == c || b == d;
-  };
-  std::vector<int> tagged;
-  for (const bool left : {true, false}) {
-    for (std::vector<Parallel>& row : rows) row.clear();
-    for (int i = 0; i < static_cast<int>(curve.size()); ++i) {
-      const int g = curve[i], side = left ? g : g ^ 1;
-      double distance = 0;
-      std::size_t step = 0;
-      for (int s = side; m.face[s] != Quad_topology::null; ++step) {
-        distance += length[m.next[s] >> 1];
-        if (distance > reach) break;
-        const int parallel = m.next[m.next[s]];
-        if (in_h[parallel >> 1]) {
-          if (rows.size() <= step) rows.resize(step + 1);
-          rows[step].push_back({i, parallel >> 1});
-        }
-        s = parallel ^ 1;
-        if (s == side || s == g || s == (g ^ 1)) break;  // a strip closed on itself
-      }
-    }
-    for (const std::vector<Parallel>& row : rows)
-      for (std::size_t first = 0; first < row.size();) {
-        std::size_t last = first + 1;
-        while (last < row.size() && row[last].position == row[last - 1].position + 1 &&
-               touch(row[last].edge, row[last - 1].edge))
-          ++last;
-        double run_sharpness = 0, faced_sharpness = 0;
-        for (std::size_t k = first; k < last; ++k) {
-          run_sharpness += theta[row[k].edge];
-          faced_sharpness += theta[curve[row[k].position] >> 1];
-        }
-        if (run_sharpness < Feature_curve_parameters::shoulder_ratio * faced_sharpness)
-          for (std::size_t k = first; k < last; ++k) tagged.push_back(row[k].edge);
-        first = last;
-      }
-  }
-  // after both sides: a run is judged on the edges of H before this curve's tagging
-  for (int e : tagged) in_h[e] = 0;
-}
-
-/// Extracts the feature curves of `m`. `sharp[e]` says whether edge e is in H, `theta[e]` orders it;
-/// `length[e]` is its length and `diagonal` the model's bounding-box diagonal (unused when counting
-/// edges).
-inline std::vector<Feature_curve_record> extract_feature_curves(const Quad_topology& m, const std::vector<char>& sharp,
-                                                                const std::vector<double>& theta,
-                                                                const std::vector<double>& length, double diagonal,
-                                                                const Feature_curve_parameters& options) {
-  const double min_length = options.feature_length * diagonal;
-  const double tagging_reach = options.tagging_distance * diagonal;
-  const int ne = m.number_of_edges();
-  std::vector<char> in_h(sharp.begin(), sharp.end());
-  std::vector<int> order;
-  for (int e = 0; e < ne; ++e)
-    if (in_h[e]) order.push_back(e);
-  auto at_ev = [&](int e) { return m.is_extraordinary(m.target[2 * e]) || m.is_extraordinary(m.target[2 * e + 1]); };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const bool ea = at_ev(a), eb = at_ev(b);
-    if (ea != eb) return ea;
-    return theta[a] > theta[b];
-  });
-  std::vector<char> on_kept(m.number_of_vertices(), 0), on_this(m.number_of_vertices(), 0);
-  std::vector<Feature_curve_record> curves;
-
-  // Walks on from the target of `h` along H, appending the vertices reached. Returns whether it
-  // stopped only because H ended (a free end); sets `closed` if it came back to `start`.
-  auto walk = [&](int h, int start, std::vector<int>& out, bool& closed) {
-    for (;;) {
-      const int v = m.target[h];
-      if (m.on_border[v] || m.is_extraordinary(v) || on_kept[v]) return false;
-      const int next = m.straight(h);
-      if (!in_h[next >> 1]) return true;
-      const int w = m.target[next];
-      if (w == start) {
-        closed = true;
-        return false;
-      }
-      if (on_this[w]) return false;  // it would touch itself
-      out.push_back(w);
-      on_this[w] = 1;
-      h = next;
-    }
-  };
-
-  for (int e0 : order) {
-    if (!in_h[e0]) continue;
-    const int a = m.target[2 * e0 + 1], b = m.target[2 * e0];  // halfedge 2 e0 goes a -> b
-    std::vector<int> forward{b}, backward;
-    on_this[a] = on_this[b] = 1;
-    bool closed = false, unused = false;
-    bool free_last = walk(2 * e0, a, forward, closed);
-    bool free_first = false;
-    if (!closed) free_first = walk(2 * e0 + 1, -1, backward, unused);
-    Feature_curve_record c;
-    c.vertices.assign(backward.rbegin(), backward.rend());
-    c.vertices.push_back(a);
-    c.vertices.insert(c.vertices.end(), forward.begin(), forward.end());
-    if (closed) {
-      c.vertices.push_back(a);
-      free_first = free_last = false;
-    }
-    for (int v : c.vertices) on_this[v] = 0;
-    // its edges leave H, kept or not
-    std::vector<int> curve_halfedges;
-    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-      const int g = m.halfedge(c.vertices[k - 1], c.vertices[k]);
-      curve_halfedges.push_back(g);
-      in_h[g >> 1] = 0;
-    }
-    if (options.count_edges) {
-      if (curve_halfedges.size() < options.tau) continue;
-    } else {
-      double curve_length = 0;
-      for (int g : curve_halfedges) curve_length += length[g >> 1];
-      if (curve_length < min_length) continue;
-    }
-    for (int v : c.vertices) on_kept[v] = 1;
-    if (options.tagging && options.count_edges) {
-      for (int g : curve_halfedges)
-        for (int side : {g, g ^ 1})
-          if (m.face[side] != Quad_topology::null) in_h[m.next[m.next[side]] >> 1] = 0;
-    } else if (options.tagging) {
-      tag_shoulders(m, curve_halfedges, theta, length, tagging_reach, in_h);
-    }
-    c.free_first = free_first;
-    c.free_last = free_last;
-    const bool ev_first = m.is_extraordinary(c.vertices.front()), ev_last = m.is_extraordinary(c.vertices.back());
-    if (closed)
-      c.type = Feature_curve_type::closed;
-    else if (ev_first && ev_last)
-      c.type = Feature_curve_type::type1;
-    else if (ev_first || ev_last) {
-      c.type = Feature_curve_type::type2;
-      if (!ev_first) {
-        std::reverse(c.vertices.begin(), c.vertices.end());
-        std::swap(c.free_first, c.free_last);
-      }
-    } else {
-      c.type = Feature_curve_type::type3;
-    }
-    curves.push_back(std::move(c));
-  }
-  return curves;
-}
-
-inline Path_kind path_kind(Feature_curve_type t) {
-  switch (t) {
-    case Feature_curve_type::type1:
-      return Path_kind::feature_type1;
-    case Feature_curve_type::type2:
-      return Path_kind::feature_type2;
-    case Feature_curve_type::type3:
-      return Path_kind::feature_type3;
-    case Feature_curve_type::closed:
-      break;
-  }
-  return Path_kind::feature_closed;
-}
-
-/// Adds the curves to the tracing as paths traced from the start (their vertices traced at time 0,
-/// their edges fixed) and places a particle at each free end into `pending`.
-inline void add_feature_curve_paths(const Quad_topology& m, Tracing_state& state,
-                                    const std::vector<Feature_curve_record>& curves,
-                                    std::vector<Pending_particle>& pending) {
-  for (const Feature_curve_record& c : curves) {
-    const Path_kind kind = path_kind(c.type);
-    const int p = state.new_path(c.vertices.front(), kind, 0.);
-    for (std::size_t k = 1; k < c.vertices.size(); ++k) {
-      const int h = m.halfedge(c.vertices[k - 1], c.vertices[k]);
-      Path_record& r = state.path_to_change(p);
-      if (k == 1) r.first_halfedge = h;
-      r.vertices.push_back(c.vertices[k]);
-      r.times.push_back(0.);
-      state.set_edge_path(Quad_topology::edge(h), p);
-    }
-    Path_record& r = state.path_to_change(p);
-    r.fixed_edges = r.number_of_edges();
-    r.end = c.type == Feature_curve_type::closed ? Path_end::t_junction
-            : m.on_border[r.last()]              ? Path_end::boundary
-            : m.is_extraordinary(r.last())       ? Path_end::extraordinary
-                                                 : Path_end::t_junction;
-    for (int v : c.vertices) state.set_vertex_time(v, 0.);
-    const std::size_t n = c.vertices.size();
-    if (c.free_last) {
-      r.free_end = true;
-      pending.push_back({p, m.straight(m.halfedge(c.vertices[n - 2], c.vertices[n - 1]))});
-    }
-    if (c.free_first) {
-      const int q = state.new_path(c.vertices.front(), kind, 0.);
-      pending.push_back({q, m.straight(m.halfedge(c.vertices[1], c.vertices[0]))});
-    }
-  }
-}
-
-}  // namespace internal
 }  // namespace qmp
 
 #endif  // QMP_FEATURE_CURVES_H

@@ -1,4 +1,5 @@
 /// \file generators.h
+/// \ingroup PkgQmpOutput
 /// Quad meshes made from a few parameters: test cases with known partitions, and the built-in
 /// example of the command-line tool, so that qmp builds, tests and demonstrates itself without any
 /// external data.

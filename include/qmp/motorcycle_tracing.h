@@ -1,4 +1,5 @@
 /// \file motorcycle_tracing.h
+/// \ingroup PkgQmpTracing
 /// Motorcycle tracing: particles moving straight along the edges of a quad mesh (paper, section
 /// 3.1 and 3.3; Eppstein, Goodrich, Kim, Tamstorf, "Motorcycle graphs: canonical quad mesh
 /// partitioning", SGP 2008).
@@ -28,71 +29,20 @@
 /// the order of vertices, faces and seeds (the queue breaks time ties by vertex index, but groups at
 /// different vertices do not interact at equal times).
 ///
-/// This header holds the public types of tracing; the engine is `internal::Tracing_engine`
-/// (internal/Tracing_engine.h), run by the stages of `Motorcycle_graph`.
+/// Seeding: one particle on each non-border edge of every extraordinary vertex (interior vertex of
+/// valence != 4, border vertex of valence >= 4), the vertex counted as traced from the start
+/// (`internal::place_extraordinary_seeds()`). Head-on meetings inside an edge between particles
+/// that entered it at the same time go to the seed first in lexicographic order of points
+/// (`internal::Seed_order`), so that the choice does not depend on the numbering.
+///
+/// The public types of tracing (`Path_kind`, `Path_end`, `Constant_speed`) are in partition_types.h;
+/// the engine is `internal::Tracing_engine` (internal/Tracing_engine.h), run by
+/// `Motorcycle_graph::add_extraordinary_seeds()` and `Motorcycle_graph::trace()`.
 #ifndef QMP_MOTORCYCLE_TRACING_H
 #define QMP_MOTORCYCLE_TRACING_H
 
-#include <cstdint>
-
-namespace qmp {
-
-/// What a path traces: the motorcycle graph proper (from an extraordinary vertex), a feature curve
-/// of one of the paper's types (section 4.3) with the tracing that continues it, or a cut added to
-/// make every patch a disk.
-enum class Path_kind { extraordinary, cut, feature_type1, feature_type2, feature_type3, feature_closed };
-
-/// How a path ended.
-enum class Path_end {
-  running,       ///< not traced yet
-  boundary,      ///< reached the border of the mesh
-  t_junction,    ///< reached a vertex already on a path (its own included)
-  collision,     ///< met another particle head-on (inside an edge or at a vertex), or three or more met
-  extraordinary  ///< reached an extraordinary vertex
-};
-
-inline const char* to_string(Path_kind k) {
-  switch (k) {
-    case Path_kind::extraordinary:
-      return "extraordinary";
-    case Path_kind::cut:
-      return "cut";
-    case Path_kind::feature_type1:
-      return "feature_type1";
-    case Path_kind::feature_type2:
-      return "feature_type2";
-    case Path_kind::feature_type3:
-      return "feature_type3";
-    case Path_kind::feature_closed:
-      return "feature_closed";
-  }
-  return "?";
-}
-
-inline const char* to_string(Path_end e) {
-  switch (e) {
-    case Path_end::running:
-      return "running";
-    case Path_end::boundary:
-      return "boundary";
-    case Path_end::t_junction:
-      return "t_junction";
-    case Path_end::collision:
-      return "collision";
-    case Path_end::extraordinary:
-      return "extraordinary";
-  }
-  return "?";
-}
-
-/// Speed policy of the motorcycle graph: every edge takes one unit of exact integer time.
-/// A speed policy provides `Time` (an ordered arithmetic type) and `Time travel_time(int h) const`,
-/// the time to cross halfedge `h` of the mesh's `internal::Quad_topology` numbering, >= 0.
-struct Constant_speed {
-  using Time = std::int64_t;
-  Time travel_time(int /*halfedge*/) const { return 1; }
-};
-
-}  // namespace qmp
+#include <qmp/internal/Seeds.h>
+#include <qmp/internal/Tracing_engine.h>
+#include <qmp/partition_types.h>
 
 #endif  // QMP_MOTORCYCLE_TRACING_H

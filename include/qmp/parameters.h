@@ -1,4 +1,5 @@
 /// \file parameters.h
+/// \ingroup PkgQmpTypes
 /// Named parameters of qmp.
 ///
 /// CGAL's list of named parameters is closed, so qmp declares its own tags and a parameter pack
@@ -14,19 +15,12 @@
 #ifndef QMP_PARAMETERS_H
 #define QMP_PARAMETERS_H
 
+#include <qmp/partition_types.h>
+
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
 namespace qmp {
-
-/// The partitioning methods of the paper (section 3 and 4).
-enum class Method {
-  mcg,  ///< plain motorcycle graph (Eppstein et al. 2008): equal speeds, canonical
-  sc,   ///< speed control: particles move at the dihedral angle of their next edge (section 4.1)
-  pf,   ///< speed control, then greedy (or random) path flipping (section 4.2)
-  fc    ///< feature curves as extra seeds, speed control, path flipping (section 4.3): the paper's
-        ///< full method; with `remove_flat_paths(true)`, flat path removal after it (section 5)
-};
 
 namespace internal_np {
 enum method_t { method };

@@ -1,21 +1,23 @@
-// The coarse layout of a structured partition: per patch its grid size, its four corners and the
-// vertices on its sides where other patches have corners (T-junctions), and the boundary chains
-// (the runs of patch-boundary edges between such vertices) with the patches on either side.
-//
-// This is what a user of a quad-layout tool edits or re-meshes (one polygon per patch, written by
-// qmp/IO/write_layout.h), and what watertight surface fitting needs (qmp/bspline/fit_watertight.h:
-// one curve per chain, shared by the patches on both sides).
-//
-// Definitions. A *junction* is a vertex that is a corner of at least one patch, or where more than
-// two boundary edges meet. Every partition boundary edge (between two patches, or on the mesh
-// border) lies on a side of each patch it bounds, and each side runs from corner to corner, so the
-// boundary edges split into *chains*: the maximal runs of boundary edges along a side with no
-// junction inside. A chain is a side of each of its (one or two) patches or a part of it; a side of
-// several chains has T-junctions between them. Boundaries can branch where no patch has a corner:
-// at a mesh border vertex with four faces, two of one patch and two of another, the side of each
-// runs from their common edge onto the border, each on its own side of the vertex; likewise inside,
-// at a vertex of valence 6 with three patches of two faces each. Such a vertex ends its chains too,
-// so that every chain has the same one or two patches on all its edges.
+/// \file partition_layout.h
+/// \ingroup PkgQmpOutput
+/// The coarse layout of a structured partition: per patch its grid size, its four corners and the
+/// vertices on its sides where other patches have corners (T-junctions), and the boundary chains
+/// (the runs of patch-boundary edges between such vertices) with the patches on either side.
+///
+/// This is what a user of a quad-layout tool edits or re-meshes (one polygon per patch, written by
+/// qmp/IO/write_layout.h), and what watertight surface fitting needs (qmp/bspline/fit_watertight.h:
+/// one curve per chain, shared by the patches on both sides).
+///
+/// Definitions. A *junction* is a vertex that is a corner of at least one patch, or where more than
+/// two boundary edges meet. Every partition boundary edge (between two patches, or on the mesh
+/// border) lies on a side of each patch it bounds, and each side runs from corner to corner, so the
+/// boundary edges split into *chains*: the maximal runs of boundary edges along a side with no
+/// junction inside. A chain is a side of each of its (one or two) patches or a part of it; a side of
+/// several chains has T-junctions between them. Boundaries can branch where no patch has a corner:
+/// at a mesh border vertex with four faces, two of one patch and two of another, the side of each
+/// runs from their common edge onto the border, each on its own side of the vertex; likewise inside,
+/// at a vertex of valence 6 with three patches of two faces each. Such a vertex ends its chains too,
+/// so that every chain has the same one or two patches on all its edges.
 #ifndef QMP_PARTITION_LAYOUT_H
 #define QMP_PARTITION_LAYOUT_H
 

@@ -1,15 +1,9 @@
 /// \file partition_quad_mesh.h
-/// One call: a quad mesh in, a face -> patch map out. This header is the only place where a method
-/// is a sequence of stages; the tool and the benchmark run it too, and observe the stages through a
-/// visitor (the `visitor` named parameter, as in CGAL's `corefine()`).
-///
-/// | method | stages, in order |
-/// |---|---|
-/// | mcg | seeds, trace (constant speed), cut |
-/// | sc | dihedral_angles, seeds, trace (speed control), cut |
-/// | pf | dihedral_angles, seeds, trace (speed control), cut, flip |
-/// | fc | dihedral_angles, seeds, feature_curves, trace (speed control), cut, flip, and removal with
-/// `remove_flat_paths(true)` |
+/// \ingroup PkgQmpPipeline
+/// One call: a quad mesh in, a face -> patch map out. The stages of each method are the table of
+/// `stages_of()` (partition_types.h), which `run_partition_stages()` runs; the tool and the
+/// benchmark run it too, and observe the stages through a visitor (the `visitor` named parameter,
+/// as in CGAL's `corefine()`): a model of the concept `PartitionVisitor` below.
 #ifndef QMP_PARTITION_QUAD_MESH_H
 #define QMP_PARTITION_QUAD_MESH_H
 
@@ -21,57 +15,22 @@
 
 namespace qmp {
 
-/// The stages of `partition_quad_mesh()`, as its visitor sees them.
-enum class Partition_stage {
-  validation,       ///< the input is validated and its connectivity copied (`Motorcycle_graph`'s constructor)
-  dihedral_angles,  ///< theta of every edge (methods sc, pf, fc), and for fc the feature edges
-  seeds,            ///< particles on the edges of extraordinary vertices
-  feature_curves,   ///< feature curves extracted and added as paths (fc)
-  trace,            ///< motorcycle tracing, constant speed (mcg) or speed control
-  cut,              ///< cuts of the regions that are not grid disks
-  flip,             ///< path flipping (pf, fc)
-  removal           ///< flat path removal (fc with `remove_flat_paths(true)`)
-};
-
-inline const char* to_string(Partition_stage s) {
-  switch (s) {
-    case Partition_stage::validation:
-      return "validation";
-    case Partition_stage::dihedral_angles:
-      return "dihedral_angles";
-    case Partition_stage::seeds:
-      return "seeds";
-    case Partition_stage::feature_curves:
-      return "feature_curves";
-    case Partition_stage::trace:
-      return "trace";
-    case Partition_stage::cut:
-      return "cut";
-    case Partition_stage::flip:
-      return "flip";
-    case Partition_stage::removal:
-      return "removal";
-  }
-  return "?";
-}
-
-inline const char* to_string(Method m) {
-  switch (m) {
-    case Method::mcg:
-      return "mcg";
-    case Method::sc:
-      return "sc";
-    case Method::pf:
-      return "pf";
-    case Method::fc:
-      return "fc";
-  }
-  return "?";
-}
-
-/// The visitor that `partition_quad_mesh()` uses by default: it does nothing. A visitor of one's
-/// own provides the same three functions (deriving from this one gives the defaults); pass it by
-/// `std::ref` to keep what it records: `qmp::parameters::visitor(std::ref(my_visitor))`.
+/// \ingroup PkgQmpPipeline
+/// The visitor that `partition_quad_mesh()` uses by default: it does nothing. It is the model of
+/// the concept `PartitionVisitor`, which any `visitor` named parameter models, as CGAL's
+/// `Polygon_mesh_processing::Corefinement::Default_visitor` is of its corefinement visitor:
+///  - `start_stage(Partition_stage s)`, before stage `s`;
+///  - `end_stage(Partition_stage s, const G& mg)`, after it, with `mg` the `Motorcycle_graph` in its
+///    state after the stage. The stage's results are read from it in public types:
+///    `mg.statistics()`, `mg.cost(np)`, `mg.feature_coverage(np)`, `mg.indexed_paths()`,
+///    `mg.patch_labels(labels)`, `mg.feature_curve_records()`, `mg.last_flip_statistics()`,
+///    `mg.last_removal_statistics()`; a visitor changes nothing (it sees a const graph);
+///  - `flip_applied(const Flip_step& step)`, after each applied PF operation of the flip stage.
+///
+/// The calls come in the order of the stages (`stages_of()`), `start_stage()` and `end_stage()`
+/// paired, the validation first for `partition_quad_mesh()`. A visitor of one's own provides the
+/// three functions (deriving from this one gives the defaults); pass it by `std::ref` to keep what
+/// it records: `qmp::parameters::visitor(std::ref(my_visitor))`. `Partition_recorder` is one.
 struct Default_partition_visitor {
   /// Called before stage `s`.
   void start_stage(Partition_stage /*s*/) {}
@@ -82,16 +41,6 @@ struct Default_partition_visitor {
   /// Called after each applied PF operation of the flip stage.
   void flip_applied(const Flip_step& /*step*/) {}
 };
-
-namespace internal {
-
-template <typename Visitor>
-struct Flip_forwarder {
-  Visitor* visitor;
-  void operator()(const Flip_step& step) const { visitor->flip_applied(step); }
-};
-
-}  // namespace internal
 
 /// Runs the stages of a method (see the top of this file) on `mg`, from no paths: the paths of a
 /// previous run are cleared first. Returns the counts of the partition.
@@ -124,29 +73,46 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
   };
 
   mg.clear_paths();
-  if (method != Method::mcg)
-    stage(Partition_stage::dihedral_angles, [&] {
-      // fc decides its feature edges on the same face normals as the angles, in one pass
-      if (method == Method::fc) mg.feature_edges(internal::Feature_curve_parameters::from(np).rho);
-      mg.dihedral_angles();
-    });
-  stage(Partition_stage::seeds, [&] { mg.add_extraordinary_seeds(); });
-  if (method == Method::fc) stage(Partition_stage::feature_curves, [&] { mg.add_feature_curves(np); });
-  stage(Partition_stage::trace, [&] {
-    if (method == Method::mcg) {
-      mg.trace();
-    } else if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters, internal_np::speed_map_t>::value) {
-      mg.trace(speed_from_map(get_parameter(np, internal_np::speed_map)));
-    } else {
-      mg.trace(Dihedral_speed{choose_parameter(get_parameter(np, internal_np::min_speed), 0.01)});
+  for (const Partition_stage s : stages_of(method)) {
+    switch (s) {
+      case Partition_stage::dihedral_angles:
+        stage(s, [&] {
+          // fc decides its feature edges on the same face normals as the angles, in one pass
+          if (method == Method::fc) mg.feature_edges(internal::Feature_curve_parameters::from(np).rho);
+          mg.dihedral_angles();
+        });
+        break;
+      case Partition_stage::seeds:
+        stage(s, [&] { mg.add_extraordinary_seeds(); });
+        break;
+      case Partition_stage::feature_curves:
+        stage(s, [&] { mg.add_feature_curves(np); });
+        break;
+      case Partition_stage::trace:
+        stage(s, [&] {
+          if (method == Method::mcg) {
+            mg.trace();
+          } else if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters,
+                                                                       internal_np::speed_map_t>::value) {
+            mg.trace(speed_from_map(get_parameter(np, internal_np::speed_map)));
+          } else {
+            mg.trace(Dihedral_speed{choose_parameter(get_parameter(np, internal_np::min_speed), defaults::min_speed)});
+          }
+        });
+        break;
+      case Partition_stage::cut:
+        if (cut) stage(s, [&] { mg.cut_non_disk_regions(); });
+        break;
+      case Partition_stage::flip:
+        stage(s, [&] { mg.flip_paths(np, [&visitor](const Flip_step& step) { visitor.flip_applied(step); }); });
+        break;
+      case Partition_stage::removal:
+        if (removal) stage(s, [&] { mg.remove_flat_paths(np); });
+        break;
+      case Partition_stage::validation:
+        break;  // partition_quad_mesh()'s, before the graph exists
     }
-  });
-  if (cut) stage(Partition_stage::cut, [&] { mg.cut_non_disk_regions(); });
-  if (method == Method::pf || method == Method::fc) {
-    using Forwarder = internal::Flip_forwarder<std::remove_reference_t<Visitor>>;
-    stage(Partition_stage::flip, [&] { mg.flip_paths(np, Forwarder{&visitor}); });
   }
-  if (removal) stage(Partition_stage::removal, [&] { mg.remove_flat_paths(np); });
   return mg.statistics();
 }
 

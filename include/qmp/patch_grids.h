@@ -1,11 +1,12 @@
 /// \file patch_grids.h
+/// \ingroup PkgQmpOutput
 /// The grid of each patch of a structured partition: its (m+1) x (n+1) vertices in rows and
 /// columns, as surface fitting needs them.
 #ifndef QMP_PATCH_GRIDS_H
 #define QMP_PATCH_GRIDS_H
 
 #include <qmp/exceptions.h>
-#include <qmp/internal/Patch_analysis.h>
+#include <qmp/internal/Patch_grid.h>
 #include <qmp/internal/Quad_topology.h>
 
 #include <CGAL/boost/graph/helpers.h>

@@ -1,4 +1,5 @@
 /// \file path_flipping.h
+/// \ingroup PkgQmpFlipping
 /// Path flipping (paper, section 4.2): local changes of the blocking relations at junctions.
 ///
 /// The PF operation at the k-th vertex v_k (k >= 1) of a path W = <v_0, ..., v_m> whose end vertex is
@@ -17,7 +18,8 @@
 /// the end vertex, where the three others all stop again: a no-op.
 ///
 /// The engine is `internal::Path_flipper` (internal/Path_flipper.h), run by
-/// `Motorcycle_graph::flip_paths()`; this header holds the public types.
+/// `Motorcycle_graph::flip_paths()` and `Motorcycle_graph::flip()`; the public types (`Flip_search`,
+/// `Flip_step`, `Flip_statistics`) are in partition_types.h.
 ///
 /// Greedy search (the paper's choice) enumerates every PF operation at every junction, evaluates
 /// each by applying it locally (only the truncated tail and the freed paths change, and only they are
@@ -32,26 +34,7 @@
 #ifndef QMP_PATH_FLIPPING_H
 #define QMP_PATH_FLIPPING_H
 
-#include <cstddef>
-
-namespace qmp {
-
-enum class Flip_search { greedy, random };
-
-/// One applied PF operation, as the `flip_applied()` callback of a partition visitor sees it.
-struct Flip_step {
-  std::size_t iteration;  ///< 1 for the first applied operation
-  double cost;            ///< G_W after it
-  int path;               ///< the truncated path
-  int vertex;             ///< the vertex index where it was truncated
-};
-
-struct Flip_statistics {
-  std::size_t iterations = 0;            ///< operations applied
-  std::size_t candidates_evaluated = 0;  ///< operations applied and undone to measure them
-  double cost_before = 0, cost_after = 0;
-};
-
-}  // namespace qmp
+#include <qmp/internal/Path_flipper.h>
+#include <qmp/partition_types.h>
 
 #endif  // QMP_PATH_FLIPPING_H

@@ -8,6 +8,7 @@
 #include <qmp/partition_quad_mesh.h>
 
 #include <parse_number.h>
+#include <partition_settings.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/Color.h>
@@ -103,21 +104,9 @@ struct Partition_options {
 /// Calls `f` with the named parameters of `options` for `method`.
 template <typename F>
 decltype(auto) with_named_parameters(const Partition_options& o, qmp::Method method, F&& f) {
-  return f(qmp::parameters::method(method)
-               .alpha(o.alpha)
-               .epsilon(o.epsilon)
-               .rho(o.rho)
-               .count_edges(o.counts_edges())
-               .tau(o.tau)
-               .feature_length(o.feature_length)
-               .tagging_distance(o.tagging_distance)
-               .tagging(o.tagging)
-               .remove_flat_paths(o.remove_flat)
-               .eta(o.eta)
-               .smoothness(o.smoothness)
-               .smooth_angle(o.smooth_angle)
-               .flip_search(o.search)
-               .random_seed(o.seed));
+  return f(qmp_common::named_parameters({method, o.alpha, o.epsilon, o.rho, o.counts_edges(), o.tau, o.feature_length,
+                                         o.tagging_distance, o.tagging, o.remove_flat, o.eta, o.smoothness,
+                                         o.smooth_angle, o.search, o.seed}));
 }
 
 /// The columns of the paper's evaluation table, for `fc`: T-junctions and patches before flat path
@@ -156,11 +145,11 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
 /// The help text of the partition options.
 extern const char* const partition_options_help;
 
-/// A partition of the mesh read from a file, checked by `qmp::internal::check_partition()`.
+/// A partition of the mesh read from a file, checked by `qmp::Motorcycle_graph::check()`.
 struct Partition_outcome {
   Mesh mesh;
-  std::vector<int> face_patch;                    // by face index (the file's order)
-  std::vector<qmp::internal::Path_record> paths;  // vertex indices in the file's order
+  std::vector<int> face_patch;           // by face index (the file's order)
+  std::vector<qmp::Indexed_path> paths;  // vertex indices in the file's order
   qmp::Partition_statistics statistics;
   std::size_t border_edges = 0;
   std::vector<double> path_costs;
@@ -169,25 +158,13 @@ struct Partition_outcome {
   std::vector<Stage_result> stages;
   qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
-  std::vector<std::pair<int, int>> feature_edges;                   // the edges the coverage counts, by their vertices
-  std::vector<qmp::internal::Feature_curve_record> feature_curves;  // for fc
-  std::vector<std::size_t> extraordinary_vertices;                  // vertex indices
+  std::vector<std::pair<int, int>> feature_edges;          // the edges the coverage counts, by their vertices
+  std::vector<qmp::Indexed_feature_curve> feature_curves;  // for fc
+  std::vector<std::size_t> extraordinary_vertices;         // vertex indices
   bool has_removal = false;
   qmp::Removal_statistics removal;
   Paper_table table;  // for fc
 };
-
-/// The feature edges of `mg` (theta > `rho`, as `feature_coverage()` counts them), each as its two
-/// vertex indices: the report's `feature_coverage.edges`.
-template <typename Graph>
-std::vector<std::pair<int, int>> feature_edge_vertices(const Graph& mg, double rho) {
-  const std::vector<char>& sharp = mg.feature_edges(rho);
-  const qmp::internal::Quad_topology& t = mg.topology();
-  std::vector<std::pair<int, int>> out;
-  for (int e = 0; e < t.number_of_edges(); ++e)
-    if (sharp[e]) out.emplace_back(t.target[2 * e + 1], t.target[2 * e]);
-  return out;
-}
 
 /// Reads `input`, partitions it and checks the result; calls `options.check()` first.
 /// \throws Usage_error, qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition

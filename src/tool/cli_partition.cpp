@@ -374,12 +374,7 @@ void Partition_options::check() const {
     throw Usage_error("option --smooth-angle sets the smoothness criterion, which --no-smoothness turns off");
 }
 
-qmp::Method Partition_options::method_enum() const {
-  if (method == "mcg") return qmp::Method::mcg;
-  if (method == "sc") return qmp::Method::sc;
-  if (method == "pf") return qmp::Method::pf;
-  return qmp::Method::fc;
-}
+qmp::Method Partition_options::method_enum() const { return qmp::to_method(method); }
 
 namespace {
 
@@ -396,20 +391,6 @@ Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, d
   s.paths = r.paths;
   if (labels_of != nullptr) labels_of->patch_labels(s.face_patch);
   return s;
-}
-
-// The face -> patch labels of a path snapshot, by re-flooding the mesh with its edges as separators.
-std::vector<int> labels_of(const Graph& mg, const std::vector<qmp::Path_snapshot>& paths) {
-  const qmp::internal::Quad_topology& m = mg.topology();
-  std::vector<char> on_path(m.number_of_edges(), 0);
-  for (const qmp::Path_snapshot& p : paths)
-    for (std::size_t k = 1; k < p.vertices.size(); ++k)
-      on_path[qmp::internal::Quad_topology::edge(
-          m.halfedge(static_cast<int>(p.vertices[k - 1]), static_cast<int>(p.vertices[k])))] = 1;
-  std::vector<int> label;
-  qmp::internal::label_regions(
-      m, [&](int e) { return on_path[e] != 0; }, label);
-  return label;
 }
 
 }  // namespace
@@ -462,14 +443,14 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
       t.n_t1 = t.n_t2 = t.n_t3 = fc.statistics.t_junctions;
       t.n_s1 = t.n_s2 = t.n_s3 = fc.statistics.patches;
       t.t_fc = ms(S::feature_curves);
-      t.t_sc = ms(S::dihedral_angles) + ms(S::seeds) + ms(S::trace) + ms(S::cut);
+      for (const S s : qmp::speed_control_stages()) t.t_sc += ms(s);
       t.t_pf = ms(S::flip);
       t.t_r = ms(S::removal);
       t.t_t = t.t_fc + t.t_sc + t.t_pf + t.t_r;
       const double fc_ms = t.t_fc + t.t_sc + t.t_pf;
       // the stage "fc" has the paths only when the intermediate stages were asked for
       out.stages.push_back(stage_result("fc", fc, fc_ms, nullptr));
-      if (options.stages) out.stages.back().face_patch = labels_of(mg, fc.paths);
+      if (options.stages) out.stages.back().face_patch = mg.patch_labels(fc.paths);
       if (removal) {
         const qmp::Stage_record& with = *recorder.find(S::removal);
         out.stages.push_back(stage_result("removal", with, t.t_r, options.stages ? &mg : nullptr));
@@ -504,14 +485,11 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   mg.patch_labels(out.face_patch);
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.rho));
-  out.feature_edges = feature_edge_vertices(mg, options.rho);  // those the coverage just decided, kept
-  out.paths = mg.tracing_state().paths;
+  out.feature_edges = mg.feature_edge_vertices(options.rho);  // those the coverage just decided, kept
+  out.paths = mg.indexed_paths();
   out.feature_curves = mg.feature_curve_records();
-  for (int v = 0; v < mg.topology().number_of_vertices(); ++v)
-    if (mg.topology().is_extraordinary(v)) out.extraordinary_vertices.push_back(static_cast<std::size_t>(v));
-  std::vector<std::vector<int>> path_vertices;
-  for (const qmp::internal::Path_record& p : out.paths) path_vertices.push_back(p.vertices);
-  const qmp::Partition_check check = qmp::internal::check_partition(mg.topology(), out.face_patch, &path_vertices);
+  out.extraordinary_vertices = mg.extraordinary_vertices();
+  const qmp::Partition_check check = mg.check();
   if (!check.valid) throw qmp::Partition_failure(input + ": the partition is not structured: " + check.message);
   lap("check");
 

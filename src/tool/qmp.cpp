@@ -138,7 +138,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
                           {"seed", options.seed}};
   Json paths = Json::array();
   for (std::size_t i = 0; i < r.paths.size(); ++i) {
-    const qmp::internal::Path_record& p = r.paths[i];
+    const qmp::Indexed_path& p = r.paths[i];
     paths.push_back({{"vertices", p.vertices},
                      {"kind", qmp::to_string(p.kind)},
                      {"seed", p.seed()},
@@ -146,11 +146,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
                      {"cost", r.path_costs[i]}});
   }
   report["paths"] = std::move(paths);
-  report["patches"] = s.patches;
-  report["t_junctions"] = s.t_junctions;
-  report["plus_junctions"] = s.plus_junctions;
-  report["cut_paths"] = s.cut_paths;
-  report["traced_edges"] = s.traced_edges;
+  qmp_common::put_statistics(report, s, false);  // the paths are listed above
   report["cost"] = r.cost;
   report["feature_coverage"] = {{"weight", r.coverage.covered},
                                 {"feature_edges", r.coverage.feature_edges},

@@ -3,18 +3,67 @@
 #ifndef QMP_INTERNAL_FLAT_PATH_REMOVER_H
 #define QMP_INTERNAL_FLAT_PATH_REMOVER_H
 
+#include <qmp/internal/Dihedral_angles.h>
+#include <qmp/internal/Path_cost.h>
 #include <qmp/internal/Path_flipper.h>
+#include <qmp/internal/Quad_topology.h>
 #include <qmp/internal/Tracing_state.h>
-#include <qmp/remove_flat_paths.h>
+#include <qmp/parameters.h>
+#include <qmp/partition_types.h>
 
+#include <CGAL/Named_function_parameters.h>
+
+#include <boost/math/constants/constants.hpp>
+
+#include <cmath>
 #include <queue>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace qmp {
 namespace internal {
 
-/// `kink(v, h)`: whether the two boundary edges beside the outgoing halfedge h of v meet at an angle
-/// above P (`boundary_kink()`).
+/// The parameters of flat path removal, read from named parameters.
+struct Removal_parameters {
+  Path_cost cost;
+  double eta = defaults::eta;                    // remove paths with F(W) > eta
+  bool smoothness = true;                        // the boundary smoothness criterion
+  double smooth_angle = defaults::smooth_angle;  // P, radians
+
+  template <typename NamedParameters>
+  static Removal_parameters from(const NamedParameters& np) {
+    using CGAL::parameters::choose_parameter;
+    using CGAL::parameters::get_parameter;
+    Removal_parameters p;
+    p.cost = Path_cost::from(np);
+    p.eta = choose_parameter(get_parameter(np, internal_np::eta), p.eta);
+    p.smoothness = choose_parameter(get_parameter(np, internal_np::smoothness), p.smoothness);
+    p.smooth_angle = choose_parameter(get_parameter(np, internal_np::smooth_angle), p.smooth_angle);
+    if (!(p.smooth_angle >= 0 && p.smooth_angle <= boost::math::constants::pi<double>()))
+      throw std::invalid_argument("qmp: smooth_angle must be in [0, pi] radians, not " +
+                                  std::to_string(p.smooth_angle));
+    return p;
+  }
+};
+
+/// The kink test of the smoothness criterion: whether the two edges beside the outgoing halfedge
+/// `h` of `v` (the ones before and after it around `v`), which become one side of the merged patch
+/// when `h`'s path is removed, meet at an angle above `smooth_angle`. `points[v]` is the point of
+/// vertex v.
+template <typename GeomTraits, typename VertexPoints>
+bool boundary_kink(const Quad_topology& m, const VertexPoints& points, int v, int h, double smooth_angle,
+                   const GeomTraits& traits) {
+  int before = h;
+  while (m.next_around_source(before) != h) before = m.next_around_source(before);
+  const int after = m.next_around_source(h);
+  auto vector = traits.construct_vector_3_object();
+  const auto d1 = vector(points[m.target[before]], points[v]);
+  const auto d2 = vector(points[v], points[m.target[after]]);
+  return angle_cosine_below(d1, d2, std::cos(smooth_angle), traits);  // dihedral_angle_exceeds()
+}
+
+/// The remover; `points[v]` is the point of vertex v, for the kink test.
 template <typename SpeedPolicy, typename SeedOrder>
 class Flat_path_remover {
  public:
@@ -23,8 +72,9 @@ class Flat_path_remover {
   Flat_path_remover(const Quad_topology& mesh, Tracing_state& state, Flipper& flipper)
       : m_(mesh), s_(state), flipper_(flipper) {}
 
-  template <typename Kink>
-  Removal_statistics run(const Removal_parameters& options, const Kink& kink) {
+  template <typename VertexPoints, typename GeomTraits>
+  Removal_statistics run(const Removal_parameters& options, const VertexPoints& points, const GeomTraits& traits) {
+    auto kink = [&](int v, int h) { return boundary_kink(m_, points, v, h, options.smooth_angle, traits); };
     Removal_statistics stats;
     double g = flipper_.total_cost();
     stats.cost_before = g;

@@ -15,8 +15,10 @@
 #include <CGAL/boost/graph/iterator.h>
 #include <boost/graph/graph_traits.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -102,6 +104,22 @@ void flood_region(const Quad_topology& m, int seed, const SeparatesEdge& separat
       h = m.next[h];
     } while (h != h0);
   }
+}
+
+/// The extraordinary vertices of `m`, increasing.
+inline std::vector<std::size_t> extraordinary_vertices(const Quad_topology& m) {
+  std::vector<std::size_t> result;
+  for (int v = 0; v < m.number_of_vertices(); ++v)
+    if (m.is_extraordinary(v)) result.push_back(static_cast<std::size_t>(v));
+  return result;
+}
+
+/// The edges `e` of `m` with `flag[e]`, each as the indices of its two vertices.
+inline std::vector<std::pair<int, int>> edge_vertex_pairs(const Quad_topology& m, const std::vector<char>& flag) {
+  std::vector<std::pair<int, int>> out;
+  for (int e = 0; e < m.number_of_edges(); ++e)
+    if (flag[e]) out.emplace_back(m.target[2 * e + 1], m.target[2 * e]);
+  return out;
 }
 
 template <typename FaceGraph>
@@ -226,6 +244,54 @@ Quad_topology build_quad_topology(
   set_vertex_links(t);
   return t;
 }
+
+/// The compact topology of a mesh with the tables from its numbers back to its descriptors. With
+/// the mesh's own indices (`uses_own_indices()`) number i is the element of index i: the tables are
+/// then empty.
+template <typename FaceGraph>
+class Mesh_numbering {
+ public:
+  using GT = boost::graph_traits<FaceGraph>;
+  using vertex_descriptor = typename GT::vertex_descriptor;
+  using halfedge_descriptor = typename GT::halfedge_descriptor;
+  using face_descriptor = typename GT::face_descriptor;
+
+  /// The topology of `g` numbered by the index maps; fills the tables.
+  template <typename VertexIndexMap, typename FaceIndexMap, typename HalfedgeIndexMap>
+  Quad_topology build(const FaceGraph& g, VertexIndexMap vim, FaceIndexMap fim, HalfedgeIndexMap him) {
+    Quad_topology t = build_quad_topology(g, vim, fim, him, halfedges_);
+    own_indices_ = uses_own_indices(g, vim, fim, him);
+    if (!own_indices_) {
+      vertices_.assign(num_vertices(g), vertex_descriptor());
+      for (vertex_descriptor v : vertices(g)) vertices_[get(vim, v)] = v;
+      faces_.assign(num_faces(g), face_descriptor());
+      for (face_descriptor f : faces(g)) faces_[get(fim, f)] = f;
+    }
+    return t;
+  }
+
+  vertex_descriptor vertex(int i) const {
+    if constexpr (Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return vertex_descriptor(static_cast<typename FaceGraph::size_type>(i));
+    return vertices_[i];
+  }
+  face_descriptor face(int i) const {
+    if constexpr (Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return face_descriptor(static_cast<typename FaceGraph::size_type>(i));
+    return faces_[i];
+  }
+  halfedge_descriptor halfedge(int h) const {
+    if constexpr (Is_surface_mesh<FaceGraph>::value)
+      if (own_indices_) return halfedge_descriptor(static_cast<typename FaceGraph::size_type>(h));
+    return halfedges_[h];
+  }
+
+ private:
+  std::vector<halfedge_descriptor> halfedges_;  // by halfedge number, vertices_ and faces_ by index
+  std::vector<vertex_descriptor> vertices_;
+  std::vector<face_descriptor> faces_;
+  bool own_indices_ = false;
+};
 
 }  // namespace internal
 }  // namespace qmp

@@ -4,9 +4,11 @@
 #define QMP_INTERNAL_REGION_CUTTER_H
 
 #include <qmp/exceptions.h>
-#include <qmp/internal/Patch_analysis.h>
+#include <qmp/internal/Patch_grid.h>
 #include <qmp/internal/Tracing_engine.h>
 #include <qmp/internal/Tracing_state.h>
+
+#include <CGAL/enum.h>
 
 #include <algorithm>
 #include <sstream>
@@ -358,6 +360,24 @@ std::size_t cut_non_disk_regions(const Quad_topology& m, Tracing_state& state, c
       if (part_shapes[i].defect() > 0) work.emplace_back(std::move(parts[i]), part_shapes[i]);
   }
   return state.paths.size() - paths_before;
+}
+
+/// `cut_non_disk_regions()` with the canonical orders of the mesh's points (`points[v]` the point
+/// of vertex v): vertices in lexicographic order of their points, "farther" by the distance of
+/// points, both with ties to the smaller index and then to the lexicographic order.
+template <typename SeedOrder, typename VertexPoints, typename GeomTraits>
+std::size_t cut_non_disk_regions_in_point_order(const Quad_topology& m, Tracing_state& state, const SeedOrder& prefer,
+                                                const VertexPoints& points, const GeomTraits& traits) {
+  const GeomTraits* t = &traits;
+  auto vertex_less = [t, points](int a, int b) {
+    const CGAL::Comparison_result c = t->compare_xyz_3_object()(points[a], points[b]);
+    return c != CGAL::EQUAL ? c == CGAL::SMALLER : a < b;
+  };
+  auto farther = [t, points, &vertex_less](int origin, int a, int b) {  // a farther from origin than b
+    const CGAL::Comparison_result c = t->compare_distance_3_object()(points[origin], points[a], points[b]);
+    return c != CGAL::EQUAL ? c == CGAL::LARGER : vertex_less(a, b);
+  };
+  return cut_non_disk_regions(m, state, prefer, vertex_less, farther);
 }
 
 }  // namespace internal

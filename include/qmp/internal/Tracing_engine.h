@@ -4,7 +4,7 @@
 
 #include <qmp/internal/Quad_topology.h>
 #include <qmp/internal/Tracing_state.h>
-#include <qmp/motorcycle_tracing.h>
+#include <qmp/partition_types.h>
 
 #include <CGAL/assertions.h>
 #include <boost/heap/d_ary_heap.hpp>

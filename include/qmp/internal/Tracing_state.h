@@ -5,7 +5,7 @@
 #define QMP_INTERNAL_TRACING_STATE_H
 
 #include <qmp/internal/Quad_topology.h>
-#include <qmp/motorcycle_tracing.h>
+#include <qmp/partition_types.h>
 
 #include <algorithm>
 #include <limits>
@@ -175,6 +175,31 @@ class Tracing_state {
   std::vector<std::pair<int, Path_record>> path_log_;  // the first `paths_saved_` are this edit's
   std::size_t paths_saved_ = 0;
 };
+
+/// Drops the paths that never crossed an edge (their first edge went to another path): they carry
+/// nothing. The others keep their order; `edge_path` follows.
+inline void drop_empty_paths(Tracing_state& state) {
+  std::vector<int> new_id(state.paths.size(), -1);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < state.paths.size(); ++i) {
+    if (state.paths[i].number_of_edges() == 0) continue;
+    new_id[i] = static_cast<int>(kept);
+    if (kept != i) state.paths[kept] = std::move(state.paths[i]);
+    ++kept;
+  }
+  if (kept == state.paths.size()) return;
+  state.paths.resize(kept);
+  for (int& p : state.edge_path)
+    if (p != -1) p = new_id[p];
+}
+
+/// The paths of `state` by vertex indices, in their order.
+inline std::vector<Indexed_path> indexed_paths(const Tracing_state& state) {
+  std::vector<Indexed_path> result;
+  result.reserve(state.paths.size());
+  for (const Path_record& r : state.paths) result.push_back({r.vertices, r.kind, r.end});
+  return result;
+}
 
 }  // namespace internal
 }  // namespace qmp
