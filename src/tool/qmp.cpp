@@ -179,7 +179,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
                           {"seed", options.seed}};
   Json paths = Json::array();
   for (std::size_t i = 0; i < r.paths.size(); ++i) {
-    const qmp::internal::Path_record& p = r.paths[i];
+    const qmp::Indexed_path& p = r.paths[i];
     paths.push_back({{"vertices", p.vertices},
                      {"kind", qmp::to_string(p.kind)},
                      {"seed", p.seed()},
@@ -187,11 +187,7 @@ Json report_json(const std::string& input, const Partition_options& options, con
                      {"cost", r.path_costs[i]}});
   }
   report["paths"] = std::move(paths);
-  report["patches"] = s.patches;
-  report["t_junctions"] = s.t_junctions;
-  report["plus_junctions"] = s.plus_junctions;
-  report["cut_paths"] = s.cut_paths;
-  report["traced_edges"] = s.traced_edges;
+  qmp_common::put_statistics(report, s, false);  // the paths are listed above
   report["cost"] = r.cost;
   // without any feature edge there is nothing to cover: no share (null) rather than 1 of 0
   report["feature_coverage"] = {{"weight", coverage_json(r.coverage)},
