@@ -9,10 +9,17 @@ if(NOT TARGET Eigen3::Eigen)
   return()
 endif()
 
+# oneTBB: the deviation measure runs its patches and samples in parallel (Debian: libtbb-dev).
+find_package(TBB CONFIG QUIET)
+if(NOT TARGET TBB::tbb)
+  message(STATUS "qmp: oneTBB not found, the B-spline fitting module is not built")
+  return()
+endif()
+
 add_library(qmp_bspline INTERFACE)
 add_library(qmp::bspline ALIAS qmp_bspline)
 set_target_properties(qmp_bspline PROPERTIES EXPORT_NAME bspline)
-target_link_libraries(qmp_bspline INTERFACE qmp::qmp Eigen3::Eigen)
+target_link_libraries(qmp_bspline INTERFACE qmp::qmp Eigen3::Eigen TBB::tbb)
 install(TARGETS qmp_bspline EXPORT qmpTargets)
 # The headers are installed with the rest of include/qmp by the top CMakeLists.txt.
 

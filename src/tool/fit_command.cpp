@@ -16,6 +16,7 @@
 #include <qmp/bspline/step_export.h>
 #endif
 
+#include <tbb/global_control.h>
 #include <boost/property_map/function_property_map.hpp>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -36,7 +38,7 @@ const char* const fit_usage =
     R"(
 qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--surfaces S.json]
         [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--surface watertight|uniform]
-        [--feature-angle RADIANS] [--quiet]
+        [--feature-angle RADIANS] [--threads N] [--exact-deviation] [--quiet]
   Partitions INPUT as `qmp partition` does and fits one bicubic B-spline surface through the
   grid of every patch. Watertight (the default): one cubic curve per boundary chain between
   junctions, shared exactly by the surfaces on both sides (T-junctions included), tangent planes
@@ -48,6 +50,10 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
     --feature-angle A    watertight: a boundary chain is a feature curve, left sharp, where the
                          dihedral angle exceeds A radians on most of its edges (default 0.4)
     --samples-per-quad K  samples per quad along u and along v for the deviation (default 8)
+    --threads N          threads for the deviation (default: all cores); the results are the
+                         same whatever N
+    --exact-deviation    search every sample's closest point over the whole mesh instead of from
+                         the quad it lies over (slower; equal up to rounding)
     --report FILE        JSON: deviation (max, rms, absolute and relative to the bounding-box
                          diagonal) overall and per patch
     --surfaces FILE      JSON: degree, knot vectors and control net of every surface
@@ -80,6 +86,8 @@ struct Fit_options {
   bool watertight = true;
   double feature_angle = 0.4;
   bool quiet = false;
+  int threads = 0;  // 0: oneTBB's default, all cores
+  bool exact_deviation = false;
 };
 
 Fit_options parse(const std::vector<std::string>& args, Partition_options& partition) {
@@ -112,6 +120,10 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
         throw Usage_error("--feature-angle must be in (0, pi) radians");
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
+    } else if (a == "--threads") {
+      o.threads = static_cast<int>(parse_integer(a, value(), 1, 4096));
+    } else if (a == "--exact-deviation") {
+      o.exact_deviation = true;
     } else if (a == "--html") {  // the HTML viewer hook
       o.html = value();
     } else if (a == "--quiet") {
@@ -388,6 +400,8 @@ void stage(std::vector<Staged_file>& staged, const std::string& target, Write wr
 int run_fit(const std::vector<std::string>& args) {
   Partition_options partition;
   const Fit_options o = parse(args, partition);
+  std::optional<tbb::global_control> threads;
+  if (o.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
   Partition_outcome r = compute_partition(o.input, partition);
   std::vector<std::pair<std::string, double>> timings = r.timings_ms;
@@ -408,8 +422,9 @@ int run_fit(const std::vector<std::string>& args) {
     model = qmp::bspline::model_topology(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
   }
   lap("fit");
-  const auto deviation_np =
-      bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty()));
+  const auto deviation_np = bp::samples_per_quad(
+      o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty(),
+                                           bp::exact_deviation(o.exact_deviation).face_patch_map(face_patch)));
   const qmp::bspline::Deviation_report d = o.watertight
                                                ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
                                                : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);

@@ -3,8 +3,13 @@
 // 2014, section 5), whose point is that partitions whose boundaries follow the feature curves fit
 // better, because a smooth bicubic patch cannot follow a sharp crease inside it.
 //
-// Each surface is sampled densely and every sample's distance to the input mesh is found with
-// CGAL's AABB tree. The surfaces interpolate the grid points, so the deviation lives between them.
+// Each surface is sampled densely and every sample's distance to the input mesh is found from the
+// quad the sample lies over (internal/mesh_distance.h), or with CGAL's AABB tree over the whole
+// mesh. The surfaces interpolate the grid points, so the deviation lives between them.
+//
+// Patches, and the rows of samples of a patch, are measured in parallel (oneTBB); each patch's sums
+// are then formed sample by sample in lattice order and the patches' in patch order, so that the
+// result does not depend on the number of threads.
 // The distance is one-sided (surface to mesh), as in the paper's colour maps: every part of the
 // mesh is covered by the patch fitted to it, so the other direction adds little for interpolants.
 #ifndef QMP_BSPLINE_DEVIATION_H
@@ -13,19 +18,18 @@
 #include <qmp/bspline/Uniform_bicubic_surface.h>
 #include <qmp/bspline/parameters.h>
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
-#include <CGAL/boost/graph/helpers.h>
-#include <CGAL/boost/graph/iterator.h>
+#include <qmp/bspline/internal/mesh_distance.h>
+#include <qmp/patch_grids.h>
+
 #include <CGAL/boost/graph/named_params_helper.h>
-#include <CGAL/number_utils.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 namespace qmp {
@@ -59,77 +63,28 @@ struct Deviation_report {
   std::vector<Surface_samples> surface_samples;  ///< filled only with `keep_samples(true)`
 };
 
-namespace internal {
-
-// The mesh as triangles in double precision, whatever its kernel: the surfaces are in doubles,
-// and an exact kernel would only slow the queries down. Each quad becomes four triangles around
-// its centroid rather than two along a diagonal, so that a non-planar quad's surface does not
-// depend on an arbitrary choice of diagonal.
-class Mesh_distance {
- public:
-  using K = CGAL::Simple_cartesian<double>;
-  using Triangle = K::Triangle_3;
-  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-  template <typename FaceGraph, typename VPM>
-  Mesh_distance(const FaceGraph& g, VPM vpm) {
-    auto point = [&](typename boost::graph_traits<FaceGraph>::vertex_descriptor v) {
-      const auto& p = get(vpm, v);
-      return K::Point_3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-    };
-    bool first = true;
-    for (auto v : vertices(g)) {
-      const CGAL::Bbox_3 b = point(v).bbox();
-      bbox_ = first ? b : bbox_ + b;
-      first = false;
-    }
-    std::vector<K::Point_3> corners;
-    for (auto f : faces(g)) {
-      corners.clear();
-      for (auto v : CGAL::vertices_around_face(halfedge(f, g), g)) corners.push_back(point(v));
-      if (corners.size() < 3) continue;
-      double c[3] = {0, 0, 0};
-      for (const K::Point_3& p : corners)
-        for (int d = 0; d < 3; ++d) c[d] += p[d] / corners.size();
-      const K::Point_3 centre(c[0], c[1], c[2]);
-      for (std::size_t i = 0; i < corners.size(); ++i) {
-        const Triangle t(corners[i], corners[(i + 1) % corners.size()], centre);
-        if (!t.is_degenerate()) triangles_.push_back(t);  // zero-length edges occur in real meshes
-      }
-    }
-    if (triangles_.empty()) throw std::invalid_argument("qmp::bspline: the mesh has no non-degenerate face");
-    tree_.insert(triangles_.begin(), triangles_.end());
-    tree_.build();
-    tree_.accelerate_distance_queries();
-  }
-  Mesh_distance(const Mesh_distance&) = delete;
-  Mesh_distance& operator=(const Mesh_distance&) = delete;
-
-  double operator()(const Point_3& p) const {
-    return std::sqrt(tree_.squared_distance(K::Point_3(p.x(), p.y(), p.z())));
-  }
-  double bbox_diagonal() const {
-    const double dx = bbox_.xmax() - bbox_.xmin(), dy = bbox_.ymax() - bbox_.ymin(), dz = bbox_.zmax() - bbox_.zmin();
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
-  }
-
- private:
-  std::vector<Triangle> triangles_;  // the tree refers to them: declared before it
-  Tree tree_;
-  CGAL::Bbox_3 bbox_;
-};
-
-}  // namespace internal
-
 /// Samples each surface of `surfaces` at k x k parameters per quad (a (k m + 1) x (k n + 1)
 /// lattice, the patch borders included) and measures the distance of every sample to the mesh
 /// `g`, the one the surfaces were fitted to.
+///
+/// With `face_patch_map`, the partition the surfaces were fitted to, each sample's distance is
+/// searched from the quad of the patch grid it lies over (`qmp::extract_patch_grids()`), and the
+/// AABB tree of the whole mesh is asked only when that quad's neighbourhood cannot certify the
+/// answer; without it, or with `exact_deviation(true)`, every sample asks the tree. Both give the
+/// distance to the same triangles, equal up to rounding.
+///
+/// The work runs in parallel in the current oneTBB arena (limit it with `tbb::global_control` or
+/// a `tbb::task_arena`); the result is the same, bit for bit, whatever the number of threads.
 ///
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{samples_per_quad} k >= 1 (default 8) \cgalParamNEnd
 ///   \cgalParamNBegin{keep_samples} `true` to return every sample in `surface_samples`
 ///     (default `false`) \cgalParamNEnd
+///   \cgalParamNBegin{face_patch_map} the partition of `g` the surfaces were fitted to (a
+///     readable face property map with integer values; default: none, every sample asks the
+///     tree) \cgalParamNEnd
+///   \cgalParamNBegin{exact_deviation} `true` to search every sample over the whole mesh even
+///     with `face_patch_map` (default `false`) \cgalParamNEnd
 ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
@@ -137,8 +92,8 @@ class Mesh_distance {
 /// box, overall and per surface.
 ///
 /// \tparam PatchSurface `Patch_surface` or any type with the members `patch` and `surface`, a surface
-///   over [0, m] x [0, n] with `spans_u()`, `spans_v()` and `point(u, v)` (e.g. `Model_patch` of the
-///   watertight model)
+///   over [0, m] x [0, n] with `spans_u()`, `spans_v()` and a thread-safe `point(u, v)` (e.g.
+///   `Model_patch` of the watertight model)
 template <typename FaceGraph, typename PatchSurface,
           typename NamedParameters = qmp::parameters::Default_named_parameters>
 Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSurface>& surfaces,
@@ -149,43 +104,82 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
                                     get_const_property_map(CGAL::vertex_point, g));
   const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), 8);
   const bool keep = choose_parameter(get_parameter(np, qmp::internal_np::keep_samples), false);
+  const bool exact = choose_parameter(get_parameter(np, qmp::internal_np::exact_deviation), false);
   if (k < 1) throw std::invalid_argument("qmp::bspline::measure_deviation: samples_per_quad must be at least 1");
+  const auto face_patch = get_parameter(np, CGAL::internal_np::face_patch);
+  constexpr bool partitioned =
+      !std::is_same<std::decay_t<decltype(face_patch)>, CGAL::internal_np::Param_not_found>::value;
+  const bool local = partitioned && !exact;
+  const auto fim = CGAL::get_initialized_face_index_map(g);
 
-  const internal::Mesh_distance distance(g, vpm);
+  // The grid of each surface's patch, when the search starts from the sample's quad.
+  std::vector<Patch_grid<FaceGraph>> grids;
+  if constexpr (partitioned) {
+    if (local) grids = extract_patch_grids(g, face_patch);
+  }
+  std::unordered_map<long long, const Patch_grid<FaceGraph>*> grid_of;
+  for (const Patch_grid<FaceGraph>& grid : grids) grid_of[grid.patch] = &grid;
+
+  const internal::Mesh_distance distance(g, vpm, fim, local);
   Deviation_report report;
   report.bbox_diagonal = distance.bbox_diagonal();
   report.samples_per_quad = k;
-  double sum_squares = 0;
-  for (const PatchSurface& ps : surfaces) {
-    const auto& s = ps.surface;
-    Surface_samples samples;
-    samples.patch = ps.patch;
-    samples.columns = k * s.spans_u() + 1;
-    samples.rows = k * s.spans_v() + 1;
-    Patch_deviation d;
-    d.patch = ps.patch;
+  std::vector<Patch_deviation> patches(surfaces.size());
+  std::vector<double> patch_squares(surfaces.size(), 0.0);
+  std::vector<Surface_samples> kept(keep ? surfaces.size() : 0);
+  auto measure_patch = [&](std::size_t index) {
+    const auto& s = surfaces[index].surface;
+    const int columns = k * s.spans_u() + 1, rows = k * s.spans_v() + 1;
+    const auto found = grid_of.find(surfaces[index].patch);
+    const Patch_grid<FaceGraph>* grid =
+        found != grid_of.end() && found->second->cols == s.spans_u() && found->second->rows == s.spans_v()
+            ? found->second
+            : nullptr;  // a surface of another partition: the tree
+    std::vector<double> distances(static_cast<std::size_t>(rows) * columns);
+    std::vector<Point_3> points(keep ? distances.size() : 0);
+    tbb::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int>& range) {
+      for (int t = range.begin(); t != range.end(); ++t)
+        for (int r = 0; r < columns; ++r) {
+          const Point_3 p = s.point(static_cast<double>(r) / k, static_cast<double>(t) / k);
+          const std::size_t at = static_cast<std::size_t>(t) * columns + r;
+          distances[at] =
+              grid ? distance.from_face(
+                         p, get(fim, grid->face(std::min(r / k, grid->cols - 1), std::min(t / k, grid->rows - 1))))
+                   : distance(p);
+          if (keep) points[at] = p;
+        }
+    });
+    Patch_deviation& d = patches[index];
+    d.patch = surfaces[index].patch;
     d.cols = s.spans_u();
     d.rows = s.spans_v();
-    double patch_squares = 0;
-    for (int t = 0; t < samples.rows; ++t)
-      for (int r = 0; r < samples.columns; ++r) {
-        const Point_3 p = s.point(static_cast<double>(r) / k, static_cast<double>(t) / k);
-        const double e = distance(p);
-        d.max = std::max(d.max, e);
-        patch_squares += e * e;
-        if (keep) {
-          samples.points.push_back(p);
-          samples.distances.push_back(e);
-        }
-      }
-    d.samples = static_cast<std::size_t>(samples.rows) * samples.columns;
-    d.rms = std::sqrt(patch_squares / d.samples);
-    report.max = std::max(report.max, d.max);
-    report.samples += d.samples;
-    sum_squares += patch_squares;
-    report.patches.push_back(d);
-    if (keep) report.surface_samples.push_back(std::move(samples));
+    for (double e : distances) {  // in lattice order, as one thread would
+      d.max = std::max(d.max, e);
+      patch_squares[index] += e * e;
+    }
+    d.samples = distances.size();
+    d.rms = std::sqrt(patch_squares[index] / d.samples);
+    if (keep) {
+      Surface_samples& samples = kept[index];
+      samples.patch = d.patch;
+      samples.columns = columns;
+      samples.rows = rows;
+      samples.points = std::move(points);
+      samples.distances = std::move(distances);
+    }
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surfaces.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) measure_patch(i);
+                    });
+  double sum_squares = 0;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {  // in patch order
+    report.max = std::max(report.max, patches[i].max);
+    report.samples += patches[i].samples;
+    sum_squares += patch_squares[i];
   }
+  report.patches = std::move(patches);
+  report.surface_samples = std::move(kept);
   if (report.samples > 0) report.rms = std::sqrt(sum_squares / report.samples);
   if (report.bbox_diagonal > 0) {
     report.max_relative = report.max / report.bbox_diagonal;

@@ -26,6 +26,7 @@ enum samples_per_quad_t { samples_per_quad };
 enum keep_samples_t { keep_samples };
 enum feature_angle_t { feature_angle };
 enum samples_per_edge_t { samples_per_edge };
+enum exact_deviation_t { exact_deviation };
 }  // namespace internal_np
 
 namespace bspline {
@@ -59,6 +60,13 @@ Named_parameters<K, qmp::internal_np::samples_per_edge_t> samples_per_edge(const
   return Named_parameters<K, qmp::internal_np::samples_per_edge_t>(k);
 }
 
+/// Whether `measure_deviation()` searches every sample's closest point over the whole mesh, even
+/// when it knows the partition and so the quad each sample lies over (default `false`).
+template <typename K>
+Named_parameters<K, qmp::internal_np::exact_deviation_t> exact_deviation(const K& k) {
+  return Named_parameters<K, qmp::internal_np::exact_deviation_t>(k);
+}
+
 /// `samples_per_quad(k)` followed by the parameters of the pack `np`.
 template <typename K, typename T, typename Tag, typename Base>
 Named_parameters<K, qmp::internal_np::samples_per_quad_t, CGAL::Named_function_parameters<T, Tag, Base>>
@@ -69,6 +77,13 @@ samples_per_quad(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>
 /// `keep_samples(b)` followed by the parameters of the pack `np`.
 template <typename K, typename T, typename Tag, typename Base>
 Named_parameters<K, qmp::internal_np::keep_samples_t, CGAL::Named_function_parameters<T, Tag, Base>> keep_samples(
+    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
+}
+
+/// `exact_deviation(b)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::exact_deviation_t, CGAL::Named_function_parameters<T, Tag, Base>> exact_deviation(
     const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
   return {k, np};
 }
