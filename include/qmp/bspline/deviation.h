@@ -23,7 +23,6 @@
 
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -137,7 +136,7 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
             : nullptr;  // a surface of another partition: the tree
     std::vector<double> distances(static_cast<std::size_t>(rows) * columns);
     std::vector<Point_3> points(keep ? distances.size() : 0);
-    tbb::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int>& range) {
+    internal::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int>& range) {
       for (int t = range.begin(); t != range.end(); ++t)
         for (int r = 0; r < columns; ++r) {
           const Point_3 p = s.point(static_cast<double>(r) / k, static_cast<double>(t) / k);
@@ -168,10 +167,10 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
       samples.distances = std::move(distances);
     }
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surfaces.size(), 1),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) measure_patch(i);
-                    });
+  internal::parallel_for(tbb::blocked_range<std::size_t>(0, surfaces.size(), 1),
+                         [&](const tbb::blocked_range<std::size_t>& range) {
+                           for (std::size_t i = range.begin(); i != range.end(); ++i) measure_patch(i);
+                         });
   double sum_squares = 0;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {  // in patch order
     report.max = std::max(report.max, patches[i].max);

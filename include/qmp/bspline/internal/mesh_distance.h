@@ -31,6 +31,7 @@
 #define QMP_BSPLINE_INTERNAL_MESH_DISTANCE_H
 
 #include <qmp/bspline/Uniform_bicubic_surface.h>
+#include <qmp/bspline/internal/parallel.h>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -40,7 +41,6 @@
 #include <CGAL/boost/graph/iterator.h>
 #include <CGAL/number_utils.h>
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -153,10 +153,10 @@ class Mesh_distance {
 
     radius_.assign(face_count, 0);
     clearances_.assign(face_count, Clearances());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, face_count, 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) find_clearances(i);
-                      });
+    internal::parallel_for(tbb::blocked_range<std::size_t>(0, face_count, 256),
+                           [&](const tbb::blocked_range<std::size_t>& r) {
+                             for (std::size_t i = r.begin(); i != r.end(); ++i) find_clearances(i);
+                           });
   }
   Mesh_distance(const Mesh_distance&) = delete;
   Mesh_distance& operator=(const Mesh_distance&) = delete;
