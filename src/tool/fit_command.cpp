@@ -18,6 +18,7 @@
 #include <qmp/bspline/step_export.h>
 #endif
 
+#include <tbb/global_control.h>
 #include <boost/property_map/function_property_map.hpp>
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -38,7 +40,8 @@ const char* const fit_usage =
     R"(
 qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--surfaces S.json]
         [--sampled S.ply] [--step OUT.step] [--iges OUT.igs] [--html FIT.html]
-        [--surface watertight|uniform] [--feature-angle A] [--quiet]
+        [--surface watertight|uniform] [--feature-angle A] [--threads N] [--exact-deviation]
+        [--quiet]
   Partitions INPUT as `qmp partition` does and fits one bicubic B-spline surface through the
   grid of every patch. Watertight (the default): one cubic curve per boundary chain between
   junctions, shared exactly by the surfaces on both sides (T-junctions included), tangent planes
@@ -51,6 +54,10 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
                          dihedral angle exceeds A on most of its edges, A in (0, pi), radians
                          or with the unit deg or rad (default 0.4)
     --samples-per-quad K  samples per quad along u and along v for the deviation (default 8)
+    --threads N          threads for the deviation (default: all cores); the results are the
+                         same whatever N
+    --exact-deviation    search every sample's closest point over the whole mesh instead of from
+                         the quad it lies over (slower; equal up to rounding)
     --report FILE        JSON (doc/bspline.md): the partition's counts; the fitting; the
                          deviation (max, rms, absolute and relative to the bounding-box
                          diagonal) overall and per patch; the continuity across boundaries
@@ -86,6 +93,8 @@ struct Fit_options {
   bool watertight = true;
   double feature_angle = 0.4;
   bool quiet = false;
+  int threads = 0;  // 0: oneTBB's default, all cores
+  bool exact_deviation = false;
 };
 
 Fit_options parse(const std::vector<std::string>& args, Partition_options& partition) {
@@ -122,6 +131,10 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
                           "'");
     } else if (a == "--samples-per-quad") {
       o.samples_per_quad = static_cast<int>(parse_integer(a, value(), 1, 1000));
+    } else if (a == "--threads") {
+      o.threads = static_cast<int>(parse_integer(a, value(), 1, 4096));
+    } else if (a == "--exact-deviation") {
+      o.exact_deviation = true;
     } else if (a == "--html") {  // the HTML viewer hook
       o.html = value();
     } else if (a == "--quiet") {
@@ -427,6 +440,8 @@ void stage(std::vector<Staged_file>& staged, const std::string& target, Write wr
 int run_fit(const std::vector<std::string>& args) {
   Partition_options partition;
   const Fit_options o = parse(args, partition);
+  std::optional<tbb::global_control> threads;
+  if (o.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
   Partition_outcome r = compute_partition(o.input, partition);
   std::vector<std::pair<std::string, double>> timings = r.timings_ms;
@@ -456,8 +471,9 @@ int run_fit(const std::vector<std::string>& args) {
     model = qmp::bspline::model_topology(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
   }
   lap("fit");
-  const auto deviation_np =
-      bp::samples_per_quad(o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty()));
+  const auto deviation_np = bp::samples_per_quad(
+      o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty(),
+                                           bp::exact_deviation(o.exact_deviation).face_patch_map(face_patch)));
   const qmp::bspline::Deviation_report d = o.watertight
                                                ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
                                                : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
