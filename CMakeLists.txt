@@ -16,6 +16,7 @@ option(QMP_BUILD_CLI "Build the qmp command-line tool" ON)
 option(QMP_BUILD_TESTS "Build the test suite" ON)
 option(QMP_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(QMP_BUILD_BSPLINE "Build the B-spline fitting module (needs Eigen)" ON)
+option(QMP_BUILD_PYTHON "Build the Python package qmp (python/, needs pybind11) and its tests" OFF)
 
 # --- sanitizers and fuzzing (CMakePresets.json: presets asan and fuzz) ---------
 # QMP_SANITIZE: a -fsanitize= list for every target of qmp (e.g. address,undefined), errors fatal.
@@ -91,6 +92,11 @@ endif()
 
 if(QMP_BUILD_FUZZERS)
   add_subdirectory(test/fuzz)
+endif()
+
+# --- the Python package (python/, doc/python.md; `pip install .` builds it too) ----------------
+if(QMP_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # --- reference manual (Doxygen; `cmake --build build --target doc`) ----------------------------
