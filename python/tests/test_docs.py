@@ -1,5 +1,5 @@
-"""The Python snippets of doc/python.md and the examples of examples/python run, in this order, as
-a reader would run them (in a folder holding bracket.off, the README's example)."""
+"""The Python snippets of doc/python.md and README.md and the examples of examples/python run, in
+order, as a reader would run them (in a folder holding bracket.off, the README's example)."""
 
 import os
 import re
@@ -26,6 +26,19 @@ def test_doc_python_md_snippets_run(bracket_file, tmp_path, monkeypatch):
     for i, code in enumerate(blocks):
         exec(compile(code, f"doc/python.md, python block {i + 1}", "exec"), namespace)
     assert (tmp_path / "fit.html").exists()
+
+
+def test_readme_python_snippets_run(bracket_file, tmp_path, monkeypatch):
+    blocks = snippets((SOURCE_DIR / "README.md").read_text())
+    assert len(blocks) >= 1
+    (tmp_path / "meshes").mkdir()
+    shutil.copy(bracket_file, tmp_path / "bracket.off")
+    shutil.copy(bracket_file, tmp_path / "meshes" / "bracket.off")
+    monkeypatch.chdir(tmp_path)
+    namespace = {"__name__": "readme"}
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"README.md, python block {i + 1}", "exec"), namespace)
+    assert len(namespace["rows"]) == 2
 
 
 @pytest.mark.parametrize(
