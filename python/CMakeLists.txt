@@ -31,10 +31,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   # GCC 12's false positive in std::vector's inlined copy assignment (see test/CMakeLists.txt)
   target_compile_options(qmp_python PRIVATE -Wno-nonnull)
 endif()
-# The pure-Python layer beside the module, refreshed at every build.
-add_custom_command(TARGET qmp_python POST_BUILD
+# The pure-Python layer beside the module, refreshed at every build (a custom target is always out
+# of date: an edited .py file is copied even when the module is not relinked).
+add_custom_target(qmp_python_package ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/qmp ${QMP_PYTHON_PACKAGE_DIR}
   COMMENT "Assembling the Python package in ${QMP_PYTHON_PACKAGE_DIR}")
+add_dependencies(qmp_python_package qmp_python)
 
 if(QMP_BUILD_TESTS)
   # pytest exits 5 when it collects nothing: that fails the test like any other non-zero status.

@@ -13,6 +13,7 @@ from . import _qmp
 from .errors import InvalidMeshError, MeshFileError, PartitionError
 from .fit import Model, fit
 from .partition import METHODS, Partition, Path, Stage, Statistics, partition, read
+from .staged import MotorcycleGraph
 from .view import view
 
 _qmp._register_errors(InvalidMeshError, MeshFileError, PartitionError)
@@ -22,6 +23,7 @@ __all__ = [
     "InvalidMeshError",
     "MeshFileError",
     "Model",
+    "MotorcycleGraph",
     "Partition",
     "PartitionError",
     "Path",

@@ -159,8 +159,8 @@ def run(files, methods=METHODS, fit=False, client=None, frame=None, fit_samples=
         own_client = client = Client(client)
     try:
         futures = [
-            client.submit(run_mesh, p, list(methods), fit, fit_samples, key=f"qmp-{i}", pure=False, **parameters)
-            for i, p in enumerate(paths)
+            client.submit(run_mesh, p, list(methods), fit, fit_samples, pure=False, **parameters)
+            for p in paths
         ]
         rows = []
         for path, future in zip(paths, futures):

@@ -34,6 +34,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -221,6 +222,26 @@ qmp_cli::Stage_result stage_result(const std::string& name, const qmp::Stage_rec
   return s;
 }
 
+// The partition of `mg` in its current state into `out`, checked as the tool checks its result.
+void read_partition(const Graph& mg, const Options& options, const std::string& what, qmp_cli::Partition_outcome& out) {
+  mg.patch_labels(out.face_patch);
+  out.statistics = mg.statistics();
+  out.coverage = mg.feature_coverage(qmp::parameters::rho(options.tool.rho));
+  out.feature_edges = qmp_cli::feature_edge_vertices(mg, options.tool.rho);
+  out.paths = mg.tracing_state().paths;
+  out.feature_curves = mg.feature_curve_records();
+  for (int v = 0; v < mg.topology().number_of_vertices(); ++v)
+    if (mg.topology().is_extraordinary(v)) out.extraordinary_vertices.push_back(static_cast<std::size_t>(v));
+  check(mg, out.face_patch, out.paths, what);
+  const auto cost = qmp::parameters::alpha(options.tool.alpha).epsilon(options.tool.epsilon);
+  for (std::size_t i = 0; i < out.paths.size(); ++i) {
+    out.path_costs.push_back(mg.path_cost(i, cost));
+    out.cost += out.path_costs.back();
+  }
+}
+
+std::string name_of(const Quad_mesh& mesh) { return mesh.source.empty() ? "the mesh" : mesh.source; }
+
 std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, const std::string& method_name,
                                             const Options& options, bool stages) {
   const qmp::Method method = method_of(method_name);
@@ -228,7 +249,7 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
   result->mesh = mesh;
   result->method = method_name;
   qmp_cli::Partition_outcome& out = result->outcome;
-  const std::string what = mesh->source.empty() ? "the mesh" : mesh->source;
+  const std::string what = name_of(*mesh);
   py::gil_scoped_release release;
   const Clock::time_point start = Clock::now();
   Graph mg(mesh->mesh, qmp::parameters::validate_input(false));  // validated when it was made
@@ -281,23 +302,47 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
       out.removal = mg.last_removal_statistics();
     }
   });
-  mg.patch_labels(out.face_patch);
-  out.statistics = mg.statistics();
-  out.coverage = mg.feature_coverage(qmp::parameters::rho(options.tool.rho));
-  out.feature_edges = qmp_cli::feature_edge_vertices(mg, options.tool.rho);
-  out.paths = mg.tracing_state().paths;
-  out.feature_curves = mg.feature_curve_records();
-  for (int v = 0; v < mg.topology().number_of_vertices(); ++v)
-    if (mg.topology().is_extraordinary(v)) out.extraordinary_vertices.push_back(static_cast<std::size_t>(v));
-  check(mg, out.face_patch, out.paths, what);
-  const auto cost = qmp::parameters::alpha(options.tool.alpha).epsilon(options.tool.epsilon);
-  for (std::size_t i = 0; i < out.paths.size(); ++i) {
-    out.path_costs.push_back(mg.path_cost(i, cost));
-    out.cost += out.path_costs.back();
-  }
+  read_partition(mg, options, what, out);
   result->ms = ms_since(start);
   return result;
 }
+
+// The staged algorithm (`qmp::Motorcycle_graph`), stage by stage; python/qmp/staged.py keeps the
+// stages in their order. The stages run without the GIL, one at a time on one object.
+struct Staged_graph {
+  std::shared_ptr<Quad_mesh> mesh;
+  std::unique_ptr<Graph> mg;
+  std::mutex busy;
+  explicit Staged_graph(std::shared_ptr<Quad_mesh> m)
+      : mesh(std::move(m)), mg(std::make_unique<Graph>(mesh->mesh, qmp::parameters::validate_input(false))) {}
+
+  // `f(mg)` without the GIL, alone on this object.
+  template <typename F>
+  decltype(auto) run(F&& f) {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(busy);
+    return f(*mg);
+  }
+  // `f(mg, np)`, `np` the named parameters of `o` (those of method fc: all of them).
+  template <typename F>
+  decltype(auto) run(const Options& o, F&& f) {
+    return run([&](Graph& g) -> decltype(auto) {
+      return with_parameters(o, qmp::Method::fc, [&](const auto& np) -> decltype(auto) { return f(g, np); });
+    });
+  }
+
+  std::shared_ptr<Partition_result> result(const Options& o, const std::string& method) {
+    auto r = std::make_shared<Partition_result>();
+    r->mesh = mesh;
+    r->method = method;
+    run([&](Graph& g) {
+      const Clock::time_point start = Clock::now();
+      read_partition(g, o, name_of(*mesh), r->outcome);
+      r->ms = ms_since(start);
+    });
+    return r;
+  }
+};
 
 py::dict statistics_dict(const qmp::Partition_statistics& s, double cost, const qmp::Feature_coverage& c) {
   py::dict d;
@@ -666,6 +711,54 @@ PYBIND11_MODULE(_qmp, m) {
       .def("layout", &layout_dict)
       .def("html", &partition_html);
   m.def("partition", &partition, py::arg("mesh"), py::arg("method"), py::arg("options"), py::arg("stages"));
+
+  py::class_<Staged_graph>(m, "MotorcycleGraph")
+      .def(py::init<std::shared_ptr<Quad_mesh>>(), py::arg("mesh"))
+      .def("add_extraordinary_seeds",
+           [](Staged_graph& g) { return g.run([](Graph& mg) { return mg.add_extraordinary_seeds(); }); })
+      .def("add_feature_curves",
+           [](Staged_graph& g, const Options& o) {
+             return g.run(o, [](Graph& mg, const auto& np) { return mg.add_feature_curves(np).size(); });
+           })
+      .def(
+          "trace",
+          [](Staged_graph& g, bool speed_control, double min_speed) {
+            g.run([&](Graph& mg) {
+              if (speed_control)
+                mg.trace(qmp::Dihedral_speed{min_speed});
+              else
+                mg.trace();
+            });
+          },
+          py::arg("speed_control"), py::arg("min_speed"))
+      .def("cut_non_disk_regions",
+           [](Staged_graph& g) { return g.run([](Graph& mg) { return mg.cut_non_disk_regions(); }); })
+      .def("flip_paths",
+           [](Staged_graph& g, const Options& o) {
+             const qmp::Flip_statistics s = g.run(o, [](Graph& mg, const auto& np) { return mg.flip_paths(np); });
+             py::dict d;
+             d["iterations"] = s.iterations;
+             d["candidates_evaluated"] = s.candidates_evaluated;
+             d["cost_before"] = s.cost_before;
+             d["cost_after"] = s.cost_after;
+             return d;
+           })
+      .def("remove_flat_paths",
+           [](Staged_graph& g, const Options& o) {
+             const qmp::Removal_statistics s =
+                 g.run(o, [](Graph& mg, const auto& np) { return mg.remove_flat_paths(np); });
+             py::dict d;
+             d["removed"] = s.removed;
+             d["tried"] = s.tried;
+             d["rejected_cost"] = s.rejected_cost;
+             d["rejected_kink"] = s.rejected_kink;
+             d["rejected_structure"] = s.rejected_structure;
+             d["cost_before"] = s.cost_before;
+             d["cost_after"] = s.cost_after;
+             return d;
+           })
+      .def("clear_paths", [](Staged_graph& g) { g.run([](Graph& mg) { mg.clear_paths(); }); })
+      .def("result", &Staged_graph::result, py::arg("options"), py::arg("method"));
 
 #ifdef QMP_WITH_BSPLINE
   m.attr("has_fitting") = true;

@@ -66,3 +66,15 @@ def test_a_folder_and_a_frame(client, bracket_file):
     frame = qmp.batch.run(bracket_file.parent, methods=["sc", "fc"], client=client)
     assert isinstance(frame, pandas.DataFrame)
     assert list(frame["method"]) == ["sc", "fc"]
+
+
+def test_runs_on_one_client_do_not_mix(client, bracket_file, tmp_path):
+    # every task its own key: a second suite on the same cluster gets its own rows
+    cube = tmp_path / "cube.off"
+    from conftest import quad_cube, write_off
+
+    write_off(cube, *quad_cube(3))
+    first = qmp.batch.run([bracket_file], methods=["mcg"], client=client, frame=False)
+    second = qmp.batch.run([cube], methods=["mcg"], client=client, frame=False)
+    assert (first[0]["mesh"], second[0]["mesh"]) == (str(bracket_file), str(cube))
+    assert second[0]["faces"] == 54

@@ -230,3 +230,27 @@ def test_partition_view_and_notebook(bracket_file, tmp_path):
     frame = p._repr_html_()
     assert frame.startswith("<iframe srcdoc=") and "&lt;" in frame
     assert "patches" in repr(p)
+
+
+def test_stage_by_stage_is_partition_s(bracket_file):
+    g = qmp.MotorcycleGraph(bracket_file)
+    with pytest.raises(RuntimeError, match="after trace"):
+        g.flip_paths()
+    assert g.add_extraordinary_seeds() > 0
+    assert g.add_feature_curves() > 0
+    g.trace()
+    with pytest.raises(RuntimeError, match="before trace"):
+        g.add_extraordinary_seeds()
+    g.cut_non_disk_regions()
+    g.flip_paths()
+    removal = g.remove_flat_paths()
+    p = g.partition()
+    alone = qmp.partition(bracket_file, method="fc")
+    assert p.face_patch.tolist() == alone.face_patch.tolist()
+    assert p.statistics == alone.statistics
+    assert removal["removed"] == alone.removal["removed"]
+    g.clear_paths()
+    g.add_extraordinary_seeds()
+    g.trace(speed_control=False)
+    g.cut_non_disk_regions()
+    assert g.partition().face_patch.tolist() == qmp.partition(bracket_file, method="mcg").face_patch.tolist()
