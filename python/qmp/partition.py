@@ -284,23 +284,8 @@ def partition(
         PartitionError: no valid partition could be made.
         MemoryError: the mesh does not fit in memory.
     """
-    parameters = dict(
-        alpha=alpha,
-        epsilon=epsilon,
-        rho=rho,
-        min_speed=min_speed,
-        flip_search=flip_search,
-        random_seed=random_seed,
-        number_of_iterations=number_of_iterations,
-        feature_length=feature_length,
-        tagging_distance=tagging_distance,
-        tau=tau,
-        tagging=tagging,
-        remove_flat_paths=remove_flat_paths,
-        eta=eta,
-        smoothness=smoothness,
-        smooth_angle=smooth_angle,
-    )
+    arguments = locals()
+    parameters = {name: arguments[name] for name in DEFAULTS}
     options = _options(method, parameters)
     mesh = as_mesh(V, F)
     result = _qmp.partition(mesh, method, options, bool(stages))
