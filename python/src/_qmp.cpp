@@ -102,10 +102,7 @@ std::shared_ptr<Quad_mesh> mesh_from_arrays(py::array_t<double, py::array::c_sty
     std::vector<Mesh::Point> points;
     points.reserve(nv);
     for (std::size_t v = 0; v < nv; ++v) points.emplace_back(xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
-    std::vector<std::array<std::uint32_t, 4>> faces;
-    std::vector<std::uint32_t> opposite;
-    qmp::internal::validate_quad_soup(points, rows, faces, opposite);
-    qmp::IO::internal::build_quad_mesh(points, faces, opposite, result->mesh);
+    qmp::IO::quad_soup_to_mesh(points, rows, result->mesh);
   }
   return result;
 }
@@ -175,27 +172,16 @@ decltype(auto) with_parameters(const Options& o, qmp::Method method, F&& f) {
   });
 }
 
-// The face -> patch labels of a path snapshot, by flooding the mesh with its edges as separators
-// (as the tool labels the stage before removal).
-std::vector<int> labels_of(const Graph& mg, const std::vector<qmp::Path_snapshot>& paths) {
-  const qmp::internal::Quad_topology& m = mg.topology();
-  std::vector<char> on_path(m.number_of_edges(), 0);
-  for (const qmp::Path_snapshot& p : paths)
-    for (std::size_t k = 1; k < p.vertices.size(); ++k)
-      on_path[qmp::internal::Quad_topology::edge(
-          m.halfedge(static_cast<int>(p.vertices[k - 1]), static_cast<int>(p.vertices[k])))] = 1;
-  std::vector<int> label;
-  qmp::internal::label_regions(
-      m, [&](int e) { return on_path[e] != 0; }, label);
-  return label;
-}
-
 // The checker the tool runs on its result, on any labels and paths of `mg`'s mesh.
 template <typename PathRange>
-void check(const Graph& mg, const std::vector<int>& face_patch, const PathRange& paths, const std::string& what) {
-  std::vector<std::vector<int>> vertices;
-  for (const auto& p : paths) vertices.emplace_back(p.vertices.begin(), p.vertices.end());
-  const qmp::Partition_check c = qmp::internal::check_partition(mg.topology(), face_patch, &vertices);
+void check(const Mesh& mesh, const std::vector<int>& face_patch, const PathRange& paths, const std::string& what) {
+  std::vector<std::vector<Mesh::Vertex_index>> vertices;
+  for (const auto& p : paths) {
+    vertices.emplace_back();
+    for (const auto v : p.vertices) vertices.back().emplace_back(static_cast<Mesh::size_type>(v));
+  }
+  const qmp::Partition_check c = qmp::check_structured_partition(
+      mesh, boost::make_iterator_property_map(face_patch.begin(), get(CGAL::face_index, mesh)), vertices);
   if (!c.valid) throw qmp::Partition_failure(what + ": the partition is not structured: " + c.message);
 }
 
@@ -228,11 +214,11 @@ void read_partition(const Graph& mg, const Options& options, const std::string& 
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.tool.rho));
   out.feature_edges = qmp_cli::feature_edge_vertices(mg, options.tool.rho);
-  out.paths = mg.tracing_state().paths;
+  out.paths = mg.indexed_paths();
   out.feature_curves = mg.feature_curve_records();
-  for (int v = 0; v < mg.topology().number_of_vertices(); ++v)
-    if (mg.topology().is_extraordinary(v)) out.extraordinary_vertices.push_back(static_cast<std::size_t>(v));
-  check(mg, out.face_patch, out.paths, what);
+  out.extraordinary_vertices = mg.extraordinary_vertices();
+  const qmp::Partition_check c = mg.check();
+  if (!c.valid) throw qmp::Partition_failure(what + ": the partition is not structured: " + c.message);
   const auto cost = qmp::parameters::alpha(options.tool.alpha).epsilon(options.tool.epsilon);
   for (std::size_t i = 0; i < out.paths.size(); ++i) {
     out.path_costs.push_back(mg.path_cost(i, cost));
@@ -254,7 +240,7 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
   const Clock::time_point start = Clock::now();
   Graph mg(mesh->mesh, qmp::parameters::validate_input(false));  // validated when it was made
   auto add_stage = [&](qmp_cli::Stage_result s, const qmp::Stage_record& r, std::vector<int> labels) {
-    check(mg, labels, s.paths, what + ", stage " + s.name);
+    check(mesh->mesh, labels, s.paths, what + ", stage " + s.name);
     s.face_patch = std::move(labels);
     out.stages.push_back(std::move(s));
     result->stage_statistics.push_back(r.statistics);
@@ -286,7 +272,7 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
       double fc_ms = 0;
       for (const qmp::Stage_record& r : recorder.records())
         if (r.stage != qmp::Partition_stage::removal) fc_ms += r.ms;
-      add_stage(stage_result("fc", fc, fc_ms), fc, labels_of(mg, fc.paths));
+      add_stage(stage_result("fc", fc, fc_ms), fc, mg.patch_labels(fc.paths));
     }
     if (stages) {
       const qmp::Stage_record& last = *recorder.result();
@@ -376,9 +362,8 @@ py::dict result_dict(Partition_result& r) {
   py::dict d;
   d["face_patch"] = copy_to_numpy<std::int32_t>(o.face_patch);
   d["statistics"] = statistics_dict(o.statistics, o.cost, o.coverage);
-  d["paths"] = path_list<qmp::internal::Path_record>(
-      o.paths, [&](std::size_t i) { return o.path_costs[i]; },
-      [](const qmp::internal::Path_record& p) { return p.end; });
+  d["paths"] = path_list<qmp::Indexed_path>(
+      o.paths, [&](std::size_t i) { return o.path_costs[i]; }, [](const qmp::Indexed_path& p) { return p.end; });
   py::list curves;
   for (const auto& c : o.feature_curves)
     curves.append(py::make_tuple(copy_to_numpy<std::int64_t>(c.vertices), qmp::to_string(c.type)));

@@ -103,6 +103,22 @@ void read_quad_mesh(const std::string& file, PolygonMesh& mesh, Read_timings* ti
   if (timings != nullptr) *timings = Read_timings{parse_ms, validate_ms, lap()};
 }
 
+/// \ingroup IO
+/// Checks the polygon soup `points`, `polygons` with `validate_quad_soup()` and builds `mesh` from
+/// it (cleared first), vertices and faces in the soup's order, as `read_quad_mesh()` does with a
+/// file's soup: for meshes that arrive as arrays (the Python package's `V`, `F`).
+/// \tparam PointRange a random-access range of the mesh's points
+/// \tparam PolygonRange a random-access range of ranges of vertex indices
+/// \throws Invalid_mesh_error naming the first offending element; `mesh` is then left empty.
+template <typename PointRange, typename PolygonRange, typename PolygonMesh>
+void quad_soup_to_mesh(const PointRange& points, const PolygonRange& polygons, PolygonMesh& mesh) {
+  std::vector<std::array<std::uint32_t, 4>> faces;
+  std::vector<std::uint32_t> opposite;
+  clear(mesh);
+  qmp::internal::validate_quad_soup(points, polygons, faces, opposite);
+  internal::build_quad_mesh(points, faces, opposite, mesh);
+}
+
 }  // namespace IO
 }  // namespace qmp
 
