@@ -213,7 +213,7 @@ void read_partition(const Graph& mg, const Options& options, const std::string& 
   mg.patch_labels(out.face_patch);
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.tool.rho));
-  out.feature_edges = qmp_cli::feature_edge_vertices(mg, options.tool.rho);
+  out.feature_edges = mg.feature_edge_vertices(options.tool.rho);
   out.paths = mg.indexed_paths();
   out.feature_curves = mg.feature_curve_records();
   out.extraordinary_vertices = mg.extraordinary_vertices();

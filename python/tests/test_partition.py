@@ -51,7 +51,7 @@ def test_partition_is_the_tool_s(bracket_file, tmp_path, method):
 
 
 def test_parameters_are_the_tool_s(bracket_file, tmp_path):
-    r = tool_report(bracket_file, tmp_path, "--tau", "8", "--smooth-angle", "40", "--alpha", "0.6")
+    r = tool_report(bracket_file, tmp_path, "--tau", "8", "--smooth-angle", "40deg", "--alpha", "0.6")
     p = qmp.partition(bracket_file, tau=8, smooth_angle=math.radians(40), alpha=0.6)
     assert (p.statistics.patches, p.statistics.t_junctions) == (r["patches"], r["t_junctions"])
     assert p.face_patch.tolist() == r["face_patch"]
