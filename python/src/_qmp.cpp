@@ -196,17 +196,7 @@ struct Partition_result {
   double ms = 0;  // the library's time: the stages, labels, check and costs
 };
 
-qmp_cli::Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, double ms) {
-  qmp_cli::Stage_result s;
-  s.name = name;
-  s.cost = r.cost;
-  s.patches = r.statistics.patches;
-  s.t_junctions = r.statistics.t_junctions;
-  s.coverage = r.coverage;
-  s.ms = ms;
-  s.paths = r.paths;
-  return s;
-}
+using qmp_cli::stage_result;
 
 // The partition of `mg` in its current state into `out`, checked as the tool checks its result.
 void read_partition(const Graph& mg, const Options& options, const std::string& what, qmp_cli::Partition_outcome& out) {

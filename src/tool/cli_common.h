@@ -130,6 +130,19 @@ struct Stage_result {
   std::vector<int> face_patch;            // with --stages
 };
 
+/// The figures of stage `name` from its record (`r.paths` kept only with `keep_paths`); `ms` its time.
+inline Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, double ms) {
+  Stage_result s;
+  s.name = name;
+  s.cost = r.cost;
+  s.patches = r.statistics.patches;
+  s.t_junctions = r.statistics.t_junctions;
+  s.coverage = r.coverage;
+  s.ms = ms;
+  s.paths = r.paths;
+  return s;
+}
+
 /// The number `text` given to `option`. \throws Usage_error if it is not a finite number.
 inline double parse_number(const std::string& option, const std::string& text) {
   return qmp_common::parse_number<Usage_error>(option, text);

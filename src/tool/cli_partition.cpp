@@ -481,15 +481,9 @@ namespace {
 
 using Graph = qmp::Motorcycle_graph<Mesh>;
 
+// The stage's figures, with the patches of `labels_of`'s current paths when it is given.
 Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, double ms, const Graph* labels_of) {
-  Stage_result s;
-  s.name = name;
-  s.cost = r.cost;
-  s.patches = r.statistics.patches;
-  s.t_junctions = r.statistics.t_junctions;
-  s.coverage = r.coverage;
-  s.ms = ms;
-  s.paths = r.paths;
+  Stage_result s = qmp_cli::stage_result(name, r, ms);
   if (labels_of != nullptr) labels_of->patch_labels(s.face_patch);
   return s;
 }
