@@ -1,10 +1,13 @@
-// oneTBB's parallel_for for the B-spline module, with the join made visible to ThreadSanitizer.
+// oneTBB's parallel_for for the B-spline module; under ThreadSanitizer, two std::threads instead.
 //
-// Debian's libtbb is not built with ThreadSanitizer: a parallel_for returns once its tasks are
-// done, but the wait that orders them before the return runs inside the library, where TSan does
-// not see it, so every result written by a task and read after the loop would be reported as a
-// race. Under TSan each task releases a token when its chunk is done and the caller acquires it
-// after the loop: the order TBB guarantees, stated to TSan. Elsewhere this is tbb::parallel_for.
+// Debian's libtbb is not built with ThreadSanitizer: its scheduler hands tasks between threads
+// inside the library, where TSan does not see the synchronisation, and TSan then reports races in
+// TBB's own inline code (the partitioner, the task objects) on every loop. What the TSan build must
+// check is qmp's loop bodies: there each range is split in two halves run at the same time on two
+// std::threads (a nested loop splits again), whose start and join TSan sees, so that a body that
+// shares data between chunks is reported and nothing else is. The results do not depend on how the
+// range is split (the callers combine per-chunk results in index order), so both builds give the
+// same results.
 #ifndef QMP_BSPLINE_INTERNAL_PARALLEL_H
 #define QMP_BSPLINE_INTERNAL_PARALLEL_H
 
@@ -19,23 +22,26 @@
 #define QMP_TSAN 1
 #endif
 #ifdef QMP_TSAN
-#include <sanitizer/tsan_interface.h>
+#include <thread>
 #endif
 
 namespace qmp {
 namespace bspline {
 namespace internal {
 
-/// `tbb::parallel_for(range, body)`, the chunks ordered before the return for ThreadSanitizer too.
+/// `tbb::parallel_for(range, body)` for a `tbb::blocked_range`; under ThreadSanitizer its two
+/// halves on two threads (see the top of this file).
 template <typename Range, typename Body>
 void parallel_for(const Range& range, const Body& body) {
 #ifdef QMP_TSAN
-  char token = 0;
-  tbb::parallel_for(range, [&](const Range& chunk) {
-    body(chunk);
-    __tsan_release(&token);
-  });
-  __tsan_acquire(&token);
+  if (range.size() < 2) {
+    if (!range.empty()) body(range);
+    return;
+  }
+  const auto middle = range.begin() + (range.end() - range.begin()) / 2;
+  std::thread first([&] { body(Range(range.begin(), middle)); });
+  body(Range(middle, range.end()));
+  first.join();
 #else
   tbb::parallel_for(range, body);
 #endif
