@@ -1,5 +1,6 @@
 """qmp.partition: a quad mesh in, a structured partition out."""
 
+import inspect
 import math
 import numbers
 from dataclasses import dataclass
@@ -12,23 +13,6 @@ from ._arrays import as_mesh
 from ._html import notebook_frame
 
 METHODS = ("mcg", "sc", "pf", "fc")
-DEFAULTS = dict(
-    alpha=0.4,
-    epsilon=1.0,
-    rho=0.4,
-    min_speed=0.01,
-    flip_search="greedy",
-    random_seed=0,
-    number_of_iterations=None,
-    feature_length=0.1,
-    tagging_distance=0.02,
-    tau=None,
-    tagging=True,
-    remove_flat_paths=True,
-    eta=0.0,
-    smoothness=True,
-    smooth_angle=math.radians(25),
-)
 # the parameters each applies to (an option that does nothing with the chosen method is an error)
 _FC_ONLY = ("feature_length", "tagging_distance", "tau", "tagging", "eta", "smoothness", "smooth_angle")
 _FLIPPING = ("flip_search", "random_seed", "number_of_iterations")
@@ -291,6 +275,13 @@ def partition(
     result = _qmp.partition(mesh, method, options, bool(stages))
     return Partition(result, dict(method=method, **parameters))
 
+
+# The keyword defaults of partition() (the library's, qmp::defaults), written once: in its signature.
+DEFAULTS = {
+    name: parameter.default
+    for name, parameter in inspect.signature(partition).parameters.items()
+    if parameter.kind is inspect.Parameter.KEYWORD_ONLY and name not in ("method", "stages")
+}
 
 def read(path):
     """Reads an OFF, OBJ or PLY file (by its extension) of a pure quad mesh, as the tool does.
