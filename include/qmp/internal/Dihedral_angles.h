@@ -118,9 +118,11 @@ std::vector<typename GeomTraits::Vector_3> face_normals(const Quad_topology& m, 
 template <typename GeomTraits>
 std::vector<double> dihedral_angles(const Quad_topology& m, const std::vector<typename GeomTraits::Vector_3>& normals,
                                     const GeomTraits& traits) {
-  std::vector<double> theta(m.number_of_edges());
+  std::vector<double> theta;  // filled in one pass, not zeroed first: the fresh pages cost a pass of their own
+  theta.reserve(static_cast<std::size_t>(m.number_of_edges()));
   for (int e = 0; e < m.number_of_edges(); ++e)
-    theta[e] = m.is_border_edge(e) ? 0. : angle_between(normals[m.face[2 * e]], normals[m.face[2 * e + 1]], traits);
+    theta.push_back(m.is_border_edge(e) ? 0.
+                                        : angle_between(normals[m.face[2 * e]], normals[m.face[2 * e + 1]], traits));
   return theta;
 }
 
@@ -150,10 +152,32 @@ std::vector<char> sharp_edges(const Quad_topology& m, const std::vector<typename
   return sharp;
 }
 
+/// `sharp_edges()` and `dihedral_angles()` in one pass over the edges, which reads the two normals
+/// of each edge once (the same values as the two functions).
+template <typename GeomTraits>
+void sharp_edges_and_angles(const Quad_topology& m, const std::vector<typename GeomTraits::Vector_3>& normals,
+                            double rho, const GeomTraits& traits, std::vector<char>& sharp,
+                            std::vector<double>& theta) {
+  sharp.assign(static_cast<std::size_t>(m.number_of_edges()), 0);
+  theta.clear();
+  theta.reserve(static_cast<std::size_t>(m.number_of_edges()));
+  const double cos_rho = std::cos(rho);
+  for (int e = 0; e < m.number_of_edges(); ++e) {
+    if (m.is_border_edge(e)) {
+      theta.push_back(0.);
+      continue;
+    }
+    const auto &n1 = normals[m.face[2 * e]], &n2 = normals[m.face[2 * e + 1]];
+    theta.push_back(angle_between(n1, n2, traits));
+    if (is_null<GeomTraits>(n1) || is_null<GeomTraits>(n2)) continue;
+    sharp[e] = angle_cosine_below(n1, n2, cos_rho, traits) ? 1 : 0;
+  }
+}
+
 /// The dihedral angles and the feature edges of a mesh, computed on first use and kept, with the
-/// face normals they are computed from. The normals are released once used, except when the
-/// feature edges are asked for before the angles (the coverage, the fc pipeline's first stage):
-/// then one pass over the faces serves both.
+/// face normals they are computed from. The normals are released once used. When the feature
+/// edges are asked for before the angles (the fc pipeline's first stage, the coverage), the angles
+/// are computed in the same pass over the edges: every method reads them next.
 template <typename GeomTraits>
 class Edge_angles {
  public:
@@ -170,12 +194,15 @@ class Edge_angles {
   }
 
   /// `is_sharp_edge()` of every edge for `rho`, kept until it is asked for another `rho`; the
-  /// normals stay for `theta()` if the angles are not computed yet.
+  /// angles too if they are not computed yet.
   template <typename VertexPoints>
   const std::vector<char>& sharp(const Quad_topology& m, const VertexPoints& points, double rho,
                                  const GeomTraits& traits) const {
     if (sharp_rho_ != rho || sharp_.size() != static_cast<std::size_t>(m.number_of_edges())) {
-      sharp_ = sharp_edges(m, normals(m, points, traits), rho, traits);
+      if (theta_.empty())
+        sharp_edges_and_angles(m, normals(m, points, traits), rho, traits, sharp_, theta_);
+      else
+        sharp_ = sharp_edges(m, normals(m, points, traits), rho, traits);
       sharp_rho_ = rho;
     }
     if (!theta_.empty()) std::vector<Vector_3>().swap(normals_);

@@ -31,9 +31,12 @@ template <typename Label>
 Partition_check check_partition(const Quad_topology& m, const std::vector<Label>& face_patch,
                                 const std::vector<std::vector<int>>* paths) {
   const int nf = m.number_of_faces();
-  auto differs = [&](int e) {
-    return m.is_border_edge(e) || face_patch[m.face[2 * e]] != face_patch[m.face[2 * e + 1]];
-  };
+  // Whether each edge separates two patches (or is a border edge), decided once: the flood and the
+  // two tests of each region ask it a dozen times per face, each time four reads far apart.
+  std::vector<char> separating(static_cast<std::size_t>(m.number_of_edges()));
+  for (int e = 0; e < m.number_of_edges(); ++e)
+    separating[e] = m.is_border_edge(e) || face_patch[m.face[2 * e]] != face_patch[m.face[2 * e + 1]];
+  auto differs = [&](int e) { return separating[e] != 0; };
   if (paths != nullptr) {
     std::vector<int> edge_path(m.number_of_edges(), -1);
     for (std::size_t p = 0; p < paths->size(); ++p) {

@@ -1,11 +1,15 @@
 // The PF operation and the greedy and random searches of path flipping (path_flipping.h says what
-// and why).
+// and why). Over 400 lines because the greedy search's incremental lists, cache and watch chains
+// are one piece with the operation they evaluate (each reads and keeps the other's arrays); what
+// stands alone is elsewhere: the parameters and the vertex map in Flip_support.h, the grid check of
+// the touched regions in Touched_region_check.h.
 #ifndef QMP_INTERNAL_PATH_FLIPPER_H
 #define QMP_INTERNAL_PATH_FLIPPER_H
 
 #include <qmp/internal/Flip_support.h>
 #include <qmp/internal/Patch_grid.h>
 #include <qmp/internal/Path_cost.h>
+#include <qmp/internal/Touched_region_check.h>
 #include <qmp/internal/Tracing_engine.h>
 #include <qmp/internal/Tracing_state.h>
 #include <qmp/parameters.h>
@@ -266,7 +270,14 @@ class Path_flipper {
     };
     for (int e : touched_edges_) add(e);
     s_.for_each_changed_edge(add);
-    return checker_.regions_are_grids(seeds);
+    // walked from their faces, the regions are not flooded (Touched_region_check.h); the flood
+    // decides only what the walks cannot
+    auto separates = [this](int h) { return checker_.separates_edge(Quad_topology::edge(h)); };
+    const Region_answer answer = regions_are_grids_by_walks(m_, seeds, separates, checker_.scratch(), grid_);
+    const bool grids =
+        answer == Region_answer::unknown ? checker_.regions_are_grids(seeds) : answer == Region_answer::grid;
+    CGAL_assertion(grids == checker_.regions_are_grids(seeds));
+    return grids;
   }
 
  private:
@@ -523,6 +534,7 @@ class Path_flipper {
   SeedOrder prefer_;
   Path_cost cost_;
   Region_checker checker_;
+  Grid grid_;                                      // touched_regions_are_grids(): the last grid walked, its arrays kept
   Tracing_engine<SpeedPolicy, SeedOrder> engine_;  // re-traces the freed particles of each operation
   // set by index_path_ends(): the first path ending at each vertex (-1 if none), the next path ending at
   // the same vertex as each path, the vertices with a first path
