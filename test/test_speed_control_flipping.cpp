@@ -4,6 +4,7 @@
 #include <qmp/IO/read_quad_mesh.h>
 #include <qmp/generators.h>
 #include <qmp/internal/Path_flipper.h>
+#include <qmp/internal/Touched_region_check.h>
 #include <qmp/partition_quad_mesh.h>
 
 #include <map>
@@ -310,4 +311,54 @@ TEST(PathFlipping, VertexHeadsMatchAMap) {
     EXPECT_EQ(heads.take(v), value);
     EXPECT_EQ(heads.take(v), -1);
   }
+}
+
+// The grid check by walks from each face (Touched_region_check.h) gives the flood's answer: on
+// every face of meshes after the trace (regions that are not disks among them), after the cut (all
+// grids), and with random path edges released (dangling paths, merged regions, closed bands).
+TEST(PathFlipping, RegionWalksAnswerAsTheFlood) {
+  std::vector<Mesh> meshes(2);
+  qmp::make_bracket(meshes[0]);
+  meshes[1] = folded_staircase(5, 0.8);
+  if (!shared_meshes().empty())
+    for (const char* f : {"paper/fandisk.off", "cad/part_qf.obj", "boundary/aquadom.obj", "stress/two_spheres.obj",
+                          "stress/polycastle.off", "stress/eight.off"}) {
+      meshes.emplace_back();
+      qmp::IO::read_quad_mesh((shared_meshes() / f).string(), meshes.back());
+    }
+  std::mt19937 rng(11);
+  std::size_t grids = 0, not_grids = 0;  // answers the walks gave (a closed band is left to the flood)
+  for (const Mesh& m : meshes) {
+    qmp::Motorcycle_graph<Mesh> mg(m);
+    mg.add_extraordinary_seeds();
+    mg.trace();
+    const qmp::internal::Quad_topology& t = mg.topology();
+    for (int state = 0; state < 4; ++state) {
+      if (state == 1) mg.cut_non_disk_regions();
+      qmp::internal::Tracing_state s = mg.tracing_state();
+      if (state >= 2)  // release a share of the path edges
+        for (int e = 0; e < t.number_of_edges(); ++e)
+          if (s.edge_path[e] != -1 && rng() % (state == 2 ? 8 : 2) == 0) s.set_edge_path(e, -1);
+      qmp::internal::Region_checker checker(t, s);
+      qmp::internal::Analysis_scratch scratch;
+      qmp::internal::Grid grid;
+      auto separates = [&](int h) { return checker.separates_edge(qmp::internal::Quad_topology::edge(h)); };
+      for (int f = 0; f < t.number_of_faces(); ++f) {
+        const std::vector<int> seeds{f};
+        const auto answer = qmp::internal::regions_are_grids_by_walks(t, seeds, separates, scratch, grid);
+        if (answer == qmp::internal::Region_answer::unknown) continue;
+        (answer == qmp::internal::Region_answer::grid ? grids : not_grids) += 1;
+        ASSERT_EQ(answer == qmp::internal::Region_answer::grid, checker.regions_are_grids(seeds))
+            << "face " << f << " of mesh " << (&m - meshes.data()) << " in state " << state;
+      }
+      // several seeds at once, some in the same region
+      std::vector<int> seeds;
+      for (int k = 0; k < 40; ++k) seeds.push_back(static_cast<int>(rng() % t.number_of_faces()));
+      const auto answer = qmp::internal::regions_are_grids_by_walks(t, seeds, separates, scratch, grid);
+      if (answer != qmp::internal::Region_answer::unknown)
+        EXPECT_EQ(answer == qmp::internal::Region_answer::grid, checker.regions_are_grids(seeds));
+    }
+  }
+  EXPECT_GT(grids, 0u);
+  EXPECT_GT(not_grids, 0u);
 }
