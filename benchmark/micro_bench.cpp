@@ -66,9 +66,10 @@ void set_rates(benchmark::State& state, const Graph& mg, std::size_t edges) {
   state.counters["traced_edges"] = static_cast<double>(edges);
 }
 
-// The MCG engine alone (seeds placed outside the timing); `cold`: after evicting the caches, as
-// the cold walk below.
-void trace_mcg(benchmark::State& state, std::string mesh, bool cold) {
+// One trace per iteration, `trace(mg)`, the seeds placed outside the timing; `cold`: after evicting
+// the caches, as the cold walk below.
+template <typename Trace>
+void time_trace(benchmark::State& state, const std::string& mesh, bool cold, const Trace& trace) {
   Graph& mg = *prepared(mesh).mg;
   std::size_t edges = 0;
   for (auto _ : state) {
@@ -77,7 +78,7 @@ void trace_mcg(benchmark::State& state, std::string mesh, bool cold) {
     mg.add_extraordinary_seeds();
     if (cold) qmp_bench::flush_caches();
     state.ResumeTiming();
-    mg.trace();
+    trace(mg);
     state.PauseTiming();
     edges = traced_edges(mg);
     state.ResumeTiming();
@@ -85,22 +86,15 @@ void trace_mcg(benchmark::State& state, std::string mesh, bool cold) {
   set_rates(state, mg, edges);
 }
 
+// The MCG engine alone.
+void trace_mcg(benchmark::State& state, std::string mesh, bool cold) {
+  time_trace(state, mesh, cold, [](Graph& mg) { mg.trace(); });
+}
+
 // Speed control: the crossing-time table (one sqrt per edge of the mesh) and the engine with
 // double times.
 void trace_sc(benchmark::State& state, std::string mesh) {
-  Graph& mg = *prepared(mesh).mg;
-  std::size_t edges = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    mg.clear_paths();
-    mg.add_extraordinary_seeds();
-    state.ResumeTiming();
-    mg.trace(qmp::Dihedral_speed());
-    state.PauseTiming();
-    edges = traced_edges(mg);
-    state.ResumeTiming();
-  }
-  set_rates(state, mg, edges);
+  time_trace(state, mesh, false, [](Graph& mg) { mg.trace(qmp::Dihedral_speed()); });
 }
 
 // The floor: the same edges walked along straight(), no queue, no checks (as qmp_bench's walk);

@@ -14,12 +14,12 @@ namespace qmp_bench {
 /// One setting of the feature-curve and removal parameters of method fc, for --sweep.
 struct Fc_setting {
   std::string label;
-  double feature_length = 0.1;     ///< fraction of the bounding-box diagonal
-  double tagging_distance = 0.02;  ///< fraction of the bounding-box diagonal
-  bool count_edges = false;        ///< the paper's reading: tau edges, one quad of tagging
-  std::size_t tau = 15;
-  bool tagging = true;
-  bool smoothness = true;
+  double feature_length = qmp::defaults::feature_length;      ///< fraction of the bounding-box diagonal
+  double tagging_distance = qmp::defaults::tagging_distance;  ///< fraction of the bounding-box diagonal
+  bool count_edges = false;                                   ///< the paper's reading: tau edges, one quad of tagging
+  std::size_t tau = qmp::defaults::tau;
+  bool tagging = qmp::defaults::tagging;
+  bool smoothness = qmp::defaults::smoothness;
   double smooth_angle_degrees = 25;
 };
 
@@ -38,9 +38,9 @@ struct Options {
   bool fit = true;
   int fit_samples = 8;
   struct {
-    double alpha = 0.4, epsilon = 1.0;
+    double alpha = qmp::defaults::alpha, epsilon = qmp::defaults::epsilon;
   } cost;
-  double rho = 0.4;
+  double rho = qmp::defaults::rho;
   bool fork = true;
   bool progress = true;
   int jobs = 1;                       ///< meshes run at once (each in its own child)
@@ -67,7 +67,7 @@ const std::vector<std::string>& method_names();
 std::string method_list();
 /// The key of a stage in the JSON output: the old names of the benchmark, which the paper's columns
 /// and the figures of README.md use. The removal the run keeps is "removal_smooth" (with the
-/// smoothness criterion, N_t3/N_s3); the recorder's variant without it is "removal" (N_t2/N_s2).
+/// smoothness criterion, N_t3/N_s3); the variant without it (`removal_variant(true)`) is "removal" (N_t2/N_s2).
 const char* stage_key(qmp::Partition_stage s);
 /// The keys of `stages_ms` of method `name` that the CSV output has columns for, from the stages
 /// of `qmp::stages_of()` (the JSON output has one more, "dihedral": ~0, as the angles are computed

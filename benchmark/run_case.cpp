@@ -191,18 +191,15 @@ void measure_walk(const Graph& mg, Walk_times& w, Peak_rss& peak_rss) {
 // ----------------------------------------------------------------------------------------------
 // one method
 
-/// The recorder, plus the progress line and the raw walk right after the MCG trace (between two
-/// stages: not in any stage's time).
-struct Bench_visitor : qmp::Default_partition_visitor {
-  qmp::Partition_recorder& recorder;
-  std::function<void(qmp::Partition_stage, const Graph&)> after;
+/// The recorder, plus `after` right after each stage (the raw walk after the MCG trace: between
+/// two stages, not in any stage's time).
+struct Bench_visitor : qmp::Partition_recorder {
+  std::function<void(qmp::Partition_stage)> after;
 
-  void start_stage(qmp::Partition_stage s) { recorder.start_stage(s); }
-  void end_stage(qmp::Partition_stage s, const Graph& mg) {
-    recorder.end_stage(s, mg);
-    after(s, mg);
+  void end_stage(qmp::Partition_stage s, const qmp::Stage_results& results) {
+    qmp::Partition_recorder::end_stage(s, results);
+    after(s);
   }
-  void flip_applied(const qmp::Flip_step& step) { recorder.flip_applied(step); }
 };
 
 Json snapshot_json(const qmp::Stage_record& r) {
@@ -293,16 +290,15 @@ Method_outcome run_method(Graph& mg, const std::string& name, const Options& o, 
   settings.smooth_angle = setting.smooth_angle_degrees * boost::math::constants::pi<double>() / 180;
   settings.remove_flat = fc;
   const auto np = qmp_common::named_parameters(settings);
-  qmp::Partition_recorder recorder(np);
-  recorder.removal_variant(fc && variant);
-  Bench_visitor visitor{{}, recorder, [&](qmp::Partition_stage s, const Graph& g) {
-                          if (name == "mcg" && s == qmp::Partition_stage::trace) after_mcg_trace(g);
-                        }};
+  Bench_visitor recorder;
+  recorder.after = [&](qmp::Partition_stage s) {
+    if (name == "mcg" && s == qmp::Partition_stage::trace) after_mcg_trace(mg);
+  };
   progress(name + rep);
   double t0 = now_ms();
   mg.clear_paths();  // run_partition_stages clears them again: on no paths, nearly free
   out.run.reset_ms = now_ms() - t0;
-  qmp::run_partition_stages(mg, np.visitor(std::ref(visitor)));
+  qmp::run_partition_stages(mg, np.visitor(std::ref(recorder)).removal_variant(fc && variant));
   for (const qmp::Stage_record& r : recorder.records()) out.run.stage_ms[stage_key(r.stage)] += r.ms;
   if (recorder.variant()) out.run.stage_ms["removal"] += recorder.variant()->ms;
   for (const auto& [key, ms] : out.run.stage_ms) out.run.ms += ms;

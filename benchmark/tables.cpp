@@ -31,7 +31,7 @@ std::vector<const char*> speed_control_keys() {
 
 const std::vector<Paper_column>& paper_columns() {
   // The stage keys are those of the JSON output (run_case.cpp, `stage_key`): "features" is the
-  // library's feature_curves stage, "removal" the recorder's removal variant without the
+  // library's feature_curves stage, "removal" the pipeline's removal variant without the
   // smoothness criterion, "removal_smooth" the run's removal with it; "dihedral" is ~0 in a run
   // (the angles are computed once per mesh, before the methods: dihedral_ms) and absent from
   // JSON files of older versions.

@@ -3,6 +3,7 @@
 // runs, and every option of the tool's help (`qmp --help`, `qmp COMMAND --help`) is in README's synopsis.
 #include "../examples/snippets/partition_file.cpp"
 #include "../examples/snippets/stage_by_stage.cpp"
+#include "../examples/snippets/stage_visitor.cpp"
 #if __has_include(<Eigen/Sparse>)
 #include "../examples/snippets/fit_surfaces.cpp"
 #define QMP_DOCS_WITH_BSPLINE 1
@@ -122,6 +123,15 @@ TEST(Docs, SnippetsRunAndAgreeWithTheLibrary) {
   qmp::partition_quad_mesh(read, boost::make_iterator_property_map(direct.begin(), get(CGAL::face_index, read)),
                            qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true));
   EXPECT_EQ(staged, direct) << "the stage-by-stage snippet is the one-call method fc with removal";
+
+  const auto counts = patches_per_stage(read);
+  ASSERT_EQ(counts.size(), 2u);
+  EXPECT_EQ(counts[0].first, qmp::Partition_stage::trace);
+  EXPECT_EQ(counts[1].first, qmp::Partition_stage::flip);
+  EXPECT_EQ(counts[1].second, qmp::partition_quad_mesh(
+                                  read, boost::make_iterator_property_map(direct.begin(), get(CGAL::face_index, read)),
+                                  qmp::parameters::method(qmp::Method::pf))
+                                  .patches);
 #ifdef QMP_DOCS_WITH_BSPLINE
   const fs::path step = fs::temp_directory_path() / ("qmp_docs_" + std::to_string(::getpid()) + ".step");
   const double deviation = fit_surfaces(read, step.string());

@@ -139,15 +139,16 @@ class Motorcycle_graph {
   /// after `add_extraordinary_seeds()` (or instead of it) and before `trace()`. Returns the curves.
   ///
   /// \cgalNamedParamsBegin
-  ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians), default 0.4
-  ///   \cgalParamNEnd \cgalParamNBegin{feature_length} curves shorter than this fraction of the bounding-box
-  ///   diagonal are discarded, `double` in [0, 1], default 0.1 \cgalParamNEnd
+  ///   \cgalParamNBegin{rho} an edge is sharp if its dihedral angle exceeds rho, `double` (radians),
+  ///     default 0.4 \cgalParamNEnd
+  ///   \cgalParamNBegin{feature_length} curves shorter than this fraction of the bounding-box diagonal are
+  ///     discarded, `double` in [0, 1], default 0.1 \cgalParamNEnd
   ///   \cgalParamNBegin{tagging_distance} tagging looks this fraction of the diagonal beside a curve, `double`
-  ///   in [0, 1], default 0.02 \cgalParamNEnd
-  ///   \cgalParamNBegin{tau} the paper's reading instead, in edges: curves of fewer edges are discarded and tagging
-  ///   looks one quad beside a curve, `std::size_t`; excludes `feature_length` and `tagging_distance` \cgalParamNEnd
-  ///   \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true`
-  ///   \cgalParamNEnd
+  ///     in [0, 1], default 0.02 \cgalParamNEnd
+  ///   \cgalParamNBegin{tau} the paper's reading instead, in edges: curves of fewer edges are discarded and
+  ///     tagging looks one quad beside a curve, `std::size_t`; excludes `feature_length` and `tagging_distance`
+  ///     \cgalParamNEnd
+  ///   \cgalParamNBegin{tagging} drop the sharp edges alongside a kept curve, `bool`, default `true` \cgalParamNEnd
   /// \cgalNamedParamsEnd
   template <typename NamedParameters = parameters::Default_named_parameters>
   std::vector<Feature_curve> add_feature_curves(const NamedParameters& np = parameters::default_values()) {
@@ -384,7 +385,8 @@ class Motorcycle_graph {
 
   template <typename NamedParameters>
   static const FaceGraph& validated(const FaceGraph& g, const NamedParameters& np) {
-    if (CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::validate_input), true))
+    if (CGAL::parameters::choose_parameter(CGAL::parameters::get_parameter(np, internal_np::validate_input),
+                                           defaults::validate_input))
       validate_quad_mesh(g, np);
     return g;
   }

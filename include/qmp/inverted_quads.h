@@ -1,4 +1,5 @@
 /// \file inverted_quads.h
+/// \ingroup validation
 /// Inverted (folded) quads: a face whose normal points against the normals of all its
 /// edge-neighbours, as remeshers leave where a thin feature folds the quad over (`cad/anchor_qf.obj`
 /// has nine). The mesh is valid (consistently oriented, manifold), but any surface that interpolates

@@ -40,6 +40,7 @@ enum remove_flat_paths_t { remove_flat_paths };
 enum eta_t { eta };
 enum smoothness_t { smoothness };
 enum smooth_angle_t { smooth_angle };
+enum removal_variant_t { removal_variant };
 enum validate_input_t { validate_input };
 }  // namespace internal_np
 
@@ -74,6 +75,7 @@ struct Named_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::eta_t, eta)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smoothness_t, smoothness)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::smooth_angle_t, smooth_angle)
+  QMP_ADD_NAMED_PARAMETER(qmp::internal_np::removal_variant_t, removal_variant)
   QMP_ADD_NAMED_PARAMETER(qmp::internal_np::validate_input_t, validate_input)
 
   // CGAL's parameters, returning qmp packs so that qmp's parameters can follow them.
@@ -143,6 +145,10 @@ QMP_FREE_NAMED_PARAMETER(eta_t, eta)
 QMP_FREE_NAMED_PARAMETER(smoothness_t, smoothness)
 /// The angle P of the smoothness criterion, radians (default 25 degrees).
 QMP_FREE_NAMED_PARAMETER(smooth_angle_t, smooth_angle)
+/// With flat path removal, also run it with the other setting of `smoothness` on a copy of the
+/// partition after path flipping, and hand its result to the visitor's `end_removal_variant()`
+/// (default false); the partition returned is the same.
+QMP_FREE_NAMED_PARAMETER(removal_variant_t, removal_variant)
 /// Whether `Motorcycle_graph` (and so `partition_quad_mesh()`) validates its input with
 /// `validate_quad_mesh()` (default true). `false` is for a mesh already validated, such as one from
 /// `qmp::IO::read_quad_mesh()`: the check is then not run twice. An invalid mesh passed with

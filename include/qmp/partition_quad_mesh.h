@@ -3,11 +3,13 @@
 /// One call: a quad mesh in, a face -> patch map out. The stages of each method are the table of
 /// `stages_of()` (partition_types.h), which `run_partition_stages()` runs; the tool and the
 /// benchmark run it too, and observe the stages through a visitor (the `visitor` named parameter,
-/// as in CGAL's `corefine()`): a model of the concept `PartitionVisitor` below.
+/// as in CGAL's `corefine()`): a model of the concept `PartitionVisitor` (Partition_visitor.h),
+/// which receives each stage's results as `Stage_results`.
 #ifndef QMP_PARTITION_QUAD_MESH_H
 #define QMP_PARTITION_QUAD_MESH_H
 
 #include <qmp/Motorcycle_graph.h>
+#include <qmp/Partition_visitor.h>
 #include <qmp/parameters.h>
 
 #include <CGAL/Named_function_parameters.h>
@@ -16,30 +18,24 @@
 namespace qmp {
 
 /// \ingroup PkgQmpPipeline
-/// The visitor that `partition_quad_mesh()` uses by default: it does nothing. It is the model of
-/// the concept `PartitionVisitor`, which any `visitor` named parameter models, as CGAL's
-/// `Polygon_mesh_processing::Corefinement::Default_visitor` is of its corefinement visitor:
-///  - `start_stage(Partition_stage s)`, before stage `s`;
-///  - `end_stage(Partition_stage s, const G& mg)`, after it, with `mg` the `Motorcycle_graph` in its
-///    state after the stage. The stage's results are read from it in public types:
-///    `mg.statistics()`, `mg.cost(np)`, `mg.feature_coverage(np)`, `mg.indexed_paths()`,
-///    `mg.patch_labels(labels)`, `mg.feature_curve_records()`, `mg.last_flip_statistics()`,
-///    `mg.last_removal_statistics()`; a visitor changes nothing (it sees a const graph);
-///  - `flip_applied(const Flip_step& step)`, after each applied PF operation of the flip stage.
-///
-/// The calls come in the order of the stages (`stages_of()`), `start_stage()` and `end_stage()`
-/// paired, the validation first for `partition_quad_mesh()`. A visitor of one's own provides the
-/// three functions (deriving from this one gives the defaults); pass it by `std::ref` to keep what
-/// it records: `qmp::parameters::visitor(std::ref(my_visitor))`. `Partition_recorder` is one.
-struct Default_partition_visitor {
-  /// Called before stage `s`.
-  void start_stage(Partition_stage /*s*/) {}
-  /// Called after stage `s`, with the staged algorithm in its state after it (paths, statistics,
-  /// cost, feature coverage can be read from `mg`).
-  template <typename MotorcycleGraph>
-  void end_stage(Partition_stage /*s*/, const MotorcycleGraph& /*mg*/) {}
-  /// Called after each applied PF operation of the flip stage.
-  void flip_applied(const Flip_step& /*step*/) {}
+/// The model of `Stage_results` that the pipeline hands its visitor: the results are read from
+/// the graph `mg` when asked, the cost and the coverage with the run's named parameters `np`.
+template <typename MotorcycleGraph, typename NamedParameters>
+class Motorcycle_graph_results final : public Stage_results {
+ public:
+  Motorcycle_graph_results(const MotorcycleGraph& mg, const NamedParameters& np) : mg_(mg), np_(np) {}
+  Partition_statistics statistics() const override { return mg_.statistics(); }
+  double cost() const override { return mg_.cost(np_); }
+  double path_cost(std::size_t i) const override { return mg_.path_cost(i, np_); }
+  Feature_coverage feature_coverage() const override { return mg_.feature_coverage(np_); }
+  std::vector<Indexed_path> paths() const override { return mg_.indexed_paths(); }
+  const std::vector<Indexed_feature_curve>& feature_curves() const override { return mg_.feature_curve_records(); }
+  const Flip_statistics& flip_statistics() const override { return mg_.last_flip_statistics(); }
+  const Removal_statistics& removal_statistics() const override { return mg_.last_removal_statistics(); }
+
+ private:
+  const MotorcycleGraph& mg_;
+  const NamedParameters& np_;
 };
 
 /// Runs the stages of a method (see the top of this file) on `mg`, from no paths: the paths of a
@@ -47,7 +43,10 @@ struct Default_partition_visitor {
 ///
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{method} `Method`, default `Method::mcg` \cgalParamNEnd
-///   \cgalParamNBegin{visitor} a visitor with the functions of `Default_partition_visitor` \cgalParamNEnd
+///   \cgalParamNBegin{visitor} a model of `PartitionVisitor`, default `Default_partition_visitor` \cgalParamNEnd
+///   \cgalParamNBegin{removal_variant} `bool`, default `false`: with flat path removal, also run it with the
+///     other setting of `smoothness` on a copy of the partition after the flip stage, for the
+///     visitor's `end_removal_variant()` (the paper reports both); the result is not changed \cgalParamNEnd
 ///   \cgalParamNBegin{...} the parameters of each stage: see `partition_quad_mesh()` \cgalParamNEnd
 /// \cgalNamedParamsEnd
 template <typename FaceGraph, typename VertexPointMap, typename GeomTraits,
@@ -62,14 +61,26 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
   Default_partition_visitor default_visitor;
   Visitor visitor = choose_parameter(get_parameter_reference(np, CGAL::internal_np::visitor), default_visitor);
 
-  const Method method = choose_parameter(get_parameter(np, internal_np::method), Method::mcg);
-  const bool cut = choose_parameter(get_parameter(np, internal_np::cut_non_disk_regions), true);
-  const bool removal =
-      method == Method::fc && choose_parameter(get_parameter(np, internal_np::remove_flat_paths), false);
+  const Method method = choose_parameter(get_parameter(np, internal_np::method), defaults::method);
+  const bool cut =
+      choose_parameter(get_parameter(np, internal_np::cut_non_disk_regions), defaults::cut_non_disk_regions);
+  const bool removal = method == Method::fc &&
+                       choose_parameter(get_parameter(np, internal_np::remove_flat_paths), defaults::remove_flat_paths);
+  using Graph = Motorcycle_graph<FaceGraph, VertexPointMap, GeomTraits>;
   auto stage = [&](Partition_stage s, auto&& run) {
     visitor.start_stage(s);
     run();
-    visitor.end_stage(s, static_cast<const Motorcycle_graph<FaceGraph, VertexPointMap, GeomTraits>&>(mg));
+    visitor.end_stage(s, Motorcycle_graph_results<Graph, NamedParameters>(mg, np));
+  };
+  // the removal with the other smoothness setting, on a copy: the run goes on from `mg` unchanged
+  auto run_removal_variant = [&] {
+    visitor.start_removal_variant();
+    Graph copy(mg);
+    using Variant_parameters = Named_parameters<bool, internal_np::smoothness_t, NamedParameters>;
+    const bool smoothness = choose_parameter(get_parameter(np, internal_np::smoothness), defaults::smoothness);
+    const Variant_parameters variant_np(!smoothness, np);
+    copy.remove_flat_paths(variant_np);
+    visitor.end_removal_variant(Motorcycle_graph_results<Graph, Variant_parameters>(copy, variant_np));
   };
 
   mg.clear_paths();
@@ -105,6 +116,8 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
         break;
       case Partition_stage::flip:
         stage(s, [&] { mg.flip_paths(np, [&visitor](const Flip_step& step) { visitor.flip_applied(step); }); });
+        if (removal && choose_parameter(get_parameter(np, internal_np::removal_variant), defaults::removal_variant))
+          run_removal_variant();
         break;
       case Partition_stage::removal:
         if (removal) stage(s, [&] { mg.remove_flat_paths(np); });
@@ -129,10 +142,11 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
 ///     speed control; `Method::pf`: speed control then path flipping; `Method::fc`: the paper's
 ///     feature-aware method (feature curves, speed control, path flipping), with flat path removal
 ///     when `remove_flat_paths(true)` \cgalParamNEnd
-///   \cgalParamNBegin{alpha} `double`, the weight of flat edges in the path cost F(W) = -C(W) + alpha D(W), default 0.4
-///   \cgalParamNEnd \cgalParamNBegin{epsilon} `double` (radians), an edge with theta <= epsilon is flat, default 1.0
-///   \cgalParamNEnd \cgalParamNBegin{min_speed} `double`, the lower bound of the speed-control speed, default 0.01
-///   \cgalParamNEnd \cgalParamNBegin{speed_map} a readable edge property map of speeds (> 0) used instead of the
+///   \cgalParamNBegin{alpha} `double`, the weight of flat edges in the path cost F(W) = -C(W) + alpha D(W),
+///     default 0.4 \cgalParamNEnd
+///   \cgalParamNBegin{epsilon} `double` (radians), an edge with theta <= epsilon is flat, default 1.0 \cgalParamNEnd
+///   \cgalParamNBegin{min_speed} `double`, the lower bound of the speed-control speed, default 0.01 \cgalParamNEnd
+///   \cgalParamNBegin{speed_map} a readable edge property map of speeds (> 0) used instead of the
 ///     dihedral angle by `sc`, `pf` and `fc` \cgalParamNEnd
 ///   \cgalParamNBegin{flip_search} `Flip_search::greedy` (default) or `Flip_search::random` \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} `unsigned`, the seed of the random search, default 0 \cgalParamNEnd
@@ -146,16 +160,18 @@ Partition_statistics run_partition_stages(Motorcycle_graph<FaceGraph, VertexPoin
 ///     edges are discarded, tagging looks one quad beside a curve (feature_curves.h) \cgalParamNEnd
 ///   \cgalParamNBegin{count_edges} `bool`, which reading applies, default `true` if `tau` is given \cgalParamNEnd
 ///   \cgalParamNBegin{tagging} `bool`, drop the sharp edges alongside a kept feature curve, default `true`
-///   \cgalParamNEnd \cgalParamNBegin{remove_flat_paths} `bool`, flat path removal after `Method::fc`, default `false`
-///   \cgalParamNEnd \cgalParamNBegin{eta} `double`, removal removes paths with F(W) > eta, default 0 \cgalParamNEnd
+///     \cgalParamNEnd
+///   \cgalParamNBegin{remove_flat_paths} `bool`, flat path removal after `Method::fc`, default `false` \cgalParamNEnd
+///   \cgalParamNBegin{eta} `double`, removal removes paths with F(W) > eta, default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{smoothness} `bool`, the boundary smoothness criterion of removal, default `true` \cgalParamNEnd
 ///   \cgalParamNBegin{smooth_angle} `double` in [0, pi] (radians), its angle P, default 25 degrees (0.436);
 ///     a value outside [0, pi] throws `std::invalid_argument` \cgalParamNEnd
 ///   \cgalParamNBegin{cut_non_disk_regions} `bool`, default `true`: cut the regions that the tracing
 ///     leaves as annuli, tori or pinched disks; with `false` such regions are returned as they are and
 ///     the partition may not be structured \cgalParamNEnd
-///   \cgalParamNBegin{visitor} a visitor with the functions of `Default_partition_visitor`, called
-///     around every stage \cgalParamNEnd
+///   \cgalParamNBegin{visitor} a model of `PartitionVisitor` (default `Default_partition_visitor`, which
+///     does nothing), called around every stage with its results \cgalParamNEnd
+///   \cgalParamNBegin{removal_variant} `bool`, default `false`: see `run_partition_stages()` \cgalParamNEnd
 ///   \cgalParamNBegin{edge_is_constrained_map} a writable edge property map with value type `bool`,
 ///     set to `true` on the edges of the paths (the patch boundaries inside the mesh) \cgalParamNEnd
 ///   \cgalParamNBegin{vertex_point_map} the points of `g` (default: `get(CGAL::vertex_point, g)`) \cgalParamNEnd
@@ -179,7 +195,8 @@ Partition_statistics partition_quad_mesh(const FaceGraph& g, FacePatchMap face_p
 
   visitor.start_stage(Partition_stage::validation);
   Motorcycle_graph<FaceGraph, VPM, Traits> mg(g, np);
-  visitor.end_stage(Partition_stage::validation, static_cast<const Motorcycle_graph<FaceGraph, VPM, Traits>&>(mg));
+  visitor.end_stage(Partition_stage::validation,
+                    Motorcycle_graph_results<Motorcycle_graph<FaceGraph, VPM, Traits>, NamedParameters>(mg, np));
   const Partition_statistics statistics = run_partition_stages(mg, np);
   mg.output_partition(face_patch);
   if constexpr (!CGAL::parameters::is_default_parameter<NamedParameters,

@@ -44,6 +44,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -62,7 +63,22 @@ inline constexpr std::size_t tau = 15;            ///< shortest kept feature cur
 inline constexpr double eta = 0;                  ///< flat path removal removes paths with F(W) > eta
 /// the angle P of the smoothness criterion: 25 degrees
 inline constexpr double smooth_angle = 25 * 3.14159265358979323846 / 180;
+inline constexpr bool tagging = true;               ///< drop the sharp edges alongside a kept feature curve
+inline constexpr bool cut_non_disk_regions = true;  ///< cut the regions that are not grid disks
+inline constexpr bool remove_flat_paths = false;    ///< flat path removal after `Method::fc`
+inline constexpr bool smoothness = true;            ///< the smoothness criterion of flat path removal
+inline constexpr bool removal_variant = false;      ///< the removal with the other smoothness setting too
+inline constexpr bool validate_input = true;        ///< `Motorcycle_graph` validates its mesh
+// the defaults of the enumerated parameters follow their enums: `method`, `flip_search`
 }  // namespace defaults
+
+/// The name of enumerator `e` in `names`, which lists the names of the enumerators of `Enum` in
+/// their order (0, 1, ...): the one way the `to_string()` functions below name an enumerator.
+template <typename Enum, std::size_t N>
+const char* enum_name(Enum e, const char* const (&names)[N]) {
+  const auto i = static_cast<std::size_t>(e);
+  return i < N ? names[i] : "?";
+}
 
 /// The partitioning methods of the paper (section 3 and 4).
 enum class Method {
@@ -74,18 +90,14 @@ enum class Method {
 };
 
 inline const char* to_string(Method m) {
-  switch (m) {
-    case Method::mcg:
-      return "mcg";
-    case Method::sc:
-      return "sc";
-    case Method::pf:
-      return "pf";
-    case Method::fc:
-      return "fc";
-  }
-  return "?";
+  static constexpr const char* names[] = {"mcg", "sc", "pf", "fc"};
+  static_assert(std::size(names) == static_cast<std::size_t>(Method::fc) + 1, "a name for every enumerator");
+  return enum_name(m, names);
 }
+
+namespace defaults {
+inline constexpr Method method = Method::mcg;  ///< the method of `partition_quad_mesh()`
+}  // namespace defaults
 
 /// The method named `name` ("mcg", "sc", "pf" or "fc", as `to_string(Method)` writes it).
 /// \throws std::invalid_argument for any other name.
@@ -108,25 +120,11 @@ enum class Partition_stage {
 };
 
 inline const char* to_string(Partition_stage s) {
-  switch (s) {
-    case Partition_stage::validation:
-      return "validation";
-    case Partition_stage::dihedral_angles:
-      return "dihedral_angles";
-    case Partition_stage::seeds:
-      return "seeds";
-    case Partition_stage::feature_curves:
-      return "feature_curves";
-    case Partition_stage::trace:
-      return "trace";
-    case Partition_stage::cut:
-      return "cut";
-    case Partition_stage::flip:
-      return "flip";
-    case Partition_stage::removal:
-      return "removal";
-  }
-  return "?";
+  static constexpr const char* names[] = {"validation", "dihedral_angles", "seeds", "feature_curves", "trace", "cut",
+                                          "flip",       "removal"};
+  static_assert(std::size(names) == static_cast<std::size_t>(Partition_stage::removal) + 1,
+                "a name for every enumerator");
+  return enum_name(s, names);
 }
 
 /// The stages that `run_partition_stages()` runs for `method`, in order, when the regions are cut
@@ -177,37 +175,18 @@ enum class Path_end {
 };
 
 inline const char* to_string(Path_kind k) {
-  switch (k) {
-    case Path_kind::extraordinary:
-      return "extraordinary";
-    case Path_kind::cut:
-      return "cut";
-    case Path_kind::feature_type1:
-      return "feature_type1";
-    case Path_kind::feature_type2:
-      return "feature_type2";
-    case Path_kind::feature_type3:
-      return "feature_type3";
-    case Path_kind::feature_closed:
-      return "feature_closed";
-  }
-  return "?";
+  static constexpr const char* names[] = {"extraordinary", "cut",           "feature_type1",
+                                          "feature_type2", "feature_type3", "feature_closed"};
+  static_assert(std::size(names) == static_cast<std::size_t>(Path_kind::feature_closed) + 1,
+                "a name for every enumerator");
+  return enum_name(k, names);
 }
 
 inline const char* to_string(Path_end e) {
-  switch (e) {
-    case Path_end::running:
-      return "running";
-    case Path_end::boundary:
-      return "boundary";
-    case Path_end::t_junction:
-      return "t_junction";
-    case Path_end::collision:
-      return "collision";
-    case Path_end::extraordinary:
-      return "extraordinary";
-  }
-  return "?";
+  static constexpr const char* names[] = {"running", "boundary", "t_junction", "collision", "extraordinary"};
+  static_assert(std::size(names) == static_cast<std::size_t>(Path_end::extraordinary) + 1,
+                "a name for every enumerator");
+  return enum_name(e, names);
 }
 
 /// A path by vertex indices (of the graph's vertex index map), from its seed to its end vertex.
@@ -231,17 +210,10 @@ struct Path_snapshot {
 enum class Feature_curve_type { type1, type2, type3, closed };
 
 inline const char* to_string(Feature_curve_type t) {
-  switch (t) {
-    case Feature_curve_type::type1:
-      return "type1";
-    case Feature_curve_type::type2:
-      return "type2";
-    case Feature_curve_type::type3:
-      return "type3";
-    case Feature_curve_type::closed:
-      return "closed";
-  }
-  return "?";
+  static constexpr const char* names[] = {"type1", "type2", "type3", "closed"};
+  static_assert(std::size(names) == static_cast<std::size_t>(Feature_curve_type::closed) + 1,
+                "a name for every enumerator");
+  return enum_name(t, names);
 }
 
 /// A feature curve by vertex indices: for type 2 the extraordinary end first; a closed curve repeats
@@ -265,6 +237,10 @@ struct Dihedral_speed {
 };
 
 enum class Flip_search { greedy, random };
+
+namespace defaults {
+inline constexpr Flip_search flip_search = Flip_search::greedy;  ///< the search of path flipping
+}  // namespace defaults
 
 /// One applied PF operation, as the `flip_applied()` callback of a partition visitor sees it.
 struct Flip_step {

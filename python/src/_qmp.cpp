@@ -153,7 +153,7 @@ py::array_t<T> copy_to_numpy(const std::vector<U>& v) {
 // The options of a partition, as the Python layer passed them (checked there).
 struct Options {
   qmp_cli::Partition_options tool;  // the tool's named parameters (with_named_parameters)
-  double min_speed = 0.01;
+  double min_speed = qmp::defaults::min_speed;
   std::size_t number_of_iterations = std::numeric_limits<std::size_t>::max();
 };
 
@@ -241,7 +241,7 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
     for (qmp::Method before : {qmp::Method::mcg, qmp::Method::sc, qmp::Method::pf}) {
       if (static_cast<int>(before) >= static_cast<int>(method)) break;
       with_parameters(options, before, [&](const auto& np) {
-        qmp::Partition_recorder recorder(np);
+        qmp::Partition_recorder recorder;
         recorder.keep_paths(true);
         qmp::run_partition_stages(mg, np.visitor(std::ref(recorder)));
         std::vector<int> labels;
@@ -252,7 +252,7 @@ std::shared_ptr<Partition_result> partition(std::shared_ptr<Quad_mesh> mesh, con
     }
   }
   with_parameters(options, method, [&](const auto& np) {
-    qmp::Partition_recorder recorder(np);
+    qmp::Partition_recorder recorder;
     recorder.keep_paths(stages);
     qmp::run_partition_stages(mg, np.visitor(std::ref(recorder)));
     for (const qmp::Stage_record& r : recorder.records()) out.timings_ms.emplace_back(qmp::to_string(r.stage), r.ms);

@@ -13,19 +13,19 @@ namespace qmp_common {
 
 /// Every parameter of `qmp::run_partition_stages()` that the tool and the benchmark set.
 struct Partition_settings {
-  qmp::Method method = qmp::Method::fc;
+  qmp::Method method = qmp::Method::fc;  // the paper's method, the tool's and the benchmark's default
   double alpha = qmp::defaults::alpha, epsilon = qmp::defaults::epsilon;
   double rho = qmp::defaults::rho;
   bool count_edges = false;  // the feature-curve tests count edges (tau) rather than measure lengths
   std::size_t tau = qmp::defaults::tau;
   double feature_length = qmp::defaults::feature_length;
   double tagging_distance = qmp::defaults::tagging_distance;
-  bool tagging = true;
-  bool remove_flat = false;
+  bool tagging = qmp::defaults::tagging;
+  bool remove_flat = qmp::defaults::remove_flat_paths;
   double eta = qmp::defaults::eta;
-  bool smoothness = true;
+  bool smoothness = qmp::defaults::smoothness;
   double smooth_angle = qmp::defaults::smooth_angle;  // radians
-  qmp::Flip_search search = qmp::Flip_search::greedy;
+  qmp::Flip_search search = qmp::defaults::flip_search;
   unsigned seed = 0;
 };
 

@@ -33,7 +33,7 @@ add_library(qmp_html_view STATIC html_view.cpp staged_file.cpp ${QMP_VIEWER_ASSE
 target_include_directories(qmp_html_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qmp_html_view PUBLIC qmp::qmp nlohmann_json::nlohmann_json)
 
-add_executable(qmp_cli qmp.cpp cli_partition.cpp)
+add_executable(qmp_cli qmp.cpp cli_partition.cpp write_patch_mesh.cpp)
 set_target_properties(qmp_cli PROPERTIES OUTPUT_NAME qmp)
 target_link_libraries(qmp_cli PRIVATE qmp::qmp nlohmann_json::nlohmann_json qmp_html_view)
 target_compile_definitions(qmp_cli PRIVATE QMP_VERSION="${PROJECT_VERSION}")

@@ -75,19 +75,19 @@ void write_patch_mesh(const std::string& path, const std::string& target, Mesh_f
 /// defaults are the paper's full method: feature curves, speed control, path flipping and flat
 /// path removal with the smoothness criterion.
 struct Partition_options {
-  std::string method = "fc";          // mcg, sc, pf or fc
-  double alpha = 0.4, epsilon = 1.0;  // path cost F = -C + alpha D
-  double rho = 0.4;                   // feature edges (curves and coverage): theta > rho
-  qmp::Flip_search search = qmp::Flip_search::greedy;
+  std::string method = "fc";                                              // mcg, sc, pf or fc
+  double alpha = qmp::defaults::alpha, epsilon = qmp::defaults::epsilon;  // path cost F = -C + alpha D
+  double rho = qmp::defaults::rho;  // feature edges (curves and coverage): theta > rho
+  qmp::Flip_search search = qmp::defaults::flip_search;
   unsigned seed = 0;
-  double feature_length = 0.1;     // fc: feature curves shorter than this share of the diagonal are dropped
-  double tagging_distance = 0.02;  // fc: tagging looks this share of the diagonal beside a curve
-  std::size_t tau = 15;            // fc with --tau: the paper's reading, in edges
-  bool tagging = true;             // fc
-  bool remove_flat = true;         // fc: flat path removal
-  double eta = 0;                  // removal: paths with F > eta
-  bool smoothness = true;          // removal: the boundary smoothness criterion
-  double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
+  double feature_length = qmp::defaults::feature_length;      // fc: shorter feature curves are dropped
+  double tagging_distance = qmp::defaults::tagging_distance;  // fc: tagging's reach beside a curve
+  std::size_t tau = qmp::defaults::tau;                       // fc with --tau: the paper's reading, in edges
+  bool tagging = qmp::defaults::tagging;                      // fc
+  bool remove_flat = true;                      // fc: flat path removal (the tool's default: the paper's full method)
+  double eta = qmp::defaults::eta;              // removal: paths with F > eta
+  bool smoothness = qmp::defaults::smoothness;  // removal: the boundary smoothness criterion
+  double smooth_angle = qmp::defaults::smooth_angle;  // radians
   bool stages = false;             // also run the methods before this one (mcg, sc, pf), for the report
   std::vector<std::string> given;  // the options given on the command line, for check()
 

@@ -33,7 +33,7 @@ struct Feature_curve_parameters {
   // looks one quad beside a curve. `count_edges` says which reading applies.
   bool count_edges = false;
   std::size_t tau = defaults::tau;
-  bool tagging = true;  // drop the sharp edges running alongside a kept curve
+  bool tagging = defaults::tagging;  // drop the sharp edges running alongside a kept curve
   // Tagging by length drops a run of parallel sharp edges only if it is less sharp than this share
   // of the curve edges it faces: a shoulder of the same crease, not a character line of its own.
   static constexpr double shoulder_ratio = 0.75;

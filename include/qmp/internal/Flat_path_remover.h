@@ -28,7 +28,7 @@ namespace internal {
 struct Removal_parameters {
   Path_cost cost;
   double eta = defaults::eta;                    // remove paths with F(W) > eta
-  bool smoothness = true;                        // the boundary smoothness criterion
+  bool smoothness = defaults::smoothness;        // the boundary smoothness criterion
   double smooth_angle = defaults::smooth_angle;  // P, radians
 
   template <typename NamedParameters>

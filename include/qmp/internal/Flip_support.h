@@ -21,7 +21,7 @@ namespace internal {
 /// The parameters of path flipping, read from named parameters.
 struct Flip_parameters {
   Path_cost cost;
-  Flip_search search = Flip_search::greedy;
+  Flip_search search = defaults::flip_search;
   unsigned random_seed = 0;
   std::size_t max_iterations = std::numeric_limits<std::size_t>::max();
 
