@@ -403,7 +403,9 @@ Json deviation(const Mesh& mesh, const std::vector<int>& lab, const Options& o, 
   Json out;
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&lab](Mesh::Face_index f) { return lab[static_cast<std::size_t>(f)]; });
-  const auto samples = qmp::bspline::parameters::samples_per_quad(o.fit_samples);
+  // The partition goes with the samples, so that each sample is searched from its quad, as `qmp
+  // fit` does (the tree only where that quad's neighbourhood cannot certify the answer).
+  const auto samples = qmp::bspline::parameters::samples_per_quad(o.fit_samples).face_patch_map(face_patch);
   try {
     const double t0 = now_ms();
     const std::vector<qmp::bspline::Patch_surface> surfaces = qmp::bspline::fit_patches(mesh, face_patch);

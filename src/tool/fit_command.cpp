@@ -541,7 +541,8 @@ int run_fit(const std::vector<std::string>& args) {
       if (o.watertight) {
         const qmp::bspline::Brep_summary b = write_model(path);
         cad[key] = brep_json(b, ms_since(start));
-        if (std::string(key) == "step")
+        // Reading the file back costs more than writing it (~25 s at 1M quads): only for the report.
+        if (std::string(key) == "step" && !o.report.empty())
           cad[key]["joins_read_back"] = joins_json(qmp::bspline::measure_STEP_joins(path));
         if (!o.quiet)
           summary << target << ": " << b.solids << " solids, " << b.shells << " shells, " << b.faces << " faces, "

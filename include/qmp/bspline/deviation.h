@@ -15,6 +15,7 @@
 #ifndef QMP_BSPLINE_DEVIATION_H
 #define QMP_BSPLINE_DEVIATION_H
 
+#include <qmp/bspline/Bspline_surface.h>
 #include <qmp/bspline/Uniform_bicubic_surface.h>
 #include <qmp/bspline/parameters.h>
 
@@ -26,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 #include <unordered_map>
@@ -33,6 +35,61 @@
 
 namespace qmp {
 namespace bspline {
+namespace internal {
+
+// The samples of a surface by rows of the lattice: the basis functions of the k m + 1 columns are
+// found once per surface, and the control points of a row blended once per row, so that a sample
+// costs one blend of four points instead of a full evaluation. For the two B-spline surfaces of the
+// module (their poles row by row along u, their full knot vectors); other surfaces are sampled by
+// `point(u, v)`.
+class Lattice_rows {
+ public:
+  Lattice_rows(const Uniform_bicubic_surface& s, int k)
+      : Lattice_rows(s.knots_u(), s.knots_v(), s.control_points().data(), s.number_of_control_points_u(), k) {}
+  Lattice_rows(const Bspline_surface& s, int k)
+      : Lattice_rows(s.knots_u(), s.knots_v(), s.poles().data(), s.poles_u(), k) {}
+
+  /// Fills `row` with the samples (s / k, t / k), s = 0 .. k m; `blend` is scratch space.
+  void row(int t, std::vector<Point_3>& blend, Point_3* row) const {
+    const double v = std::min(static_cast<double>(t) / k_, kv_[kv_.size() - 4]);
+    const int sv = find_span(kv_, v);
+    double b[3][4];
+    basis_derivatives(kv_, sv, v, 0, b);
+    blend.resize(static_cast<std::size_t>(poles_u_));
+    for (int a = 0; a < poles_u_; ++a) {
+      Point_3 p = Point_3::Zero();
+      for (int q = 0; q < 4; ++q) p += b[0][q] * poles_[static_cast<std::size_t>(sv - 3 + q) * poles_u_ + a];
+      blend[a] = p;
+    }
+    for (std::size_t r = 0; r < span_u_.size(); ++r) {
+      const double* w = &basis_u_[4 * r];
+      const Point_3* c = &blend[span_u_[r] - 3];
+      row[r] = w[0] * c[0] + w[1] * c[1] + w[2] * c[2] + w[3] * c[3];
+    }
+  }
+
+ private:
+  Lattice_rows(std::vector<double> knots_u, std::vector<double> knots_v, const Point_3* poles, int poles_u, int k)
+      : kv_(std::move(knots_v)), poles_(poles), poles_u_(poles_u), k_(k) {
+    const int columns = k * static_cast<int>(std::lround(knots_u[knots_u.size() - 4])) + 1;
+    span_u_.resize(columns);
+    basis_u_.resize(4 * static_cast<std::size_t>(columns));
+    for (int r = 0; r < columns; ++r) {
+      const double u = std::min(static_cast<double>(r) / k, knots_u[knots_u.size() - 4]);
+      span_u_[r] = find_span(knots_u, u);
+      double b[3][4];
+      basis_derivatives(knots_u, span_u_[r], u, 0, b);
+      std::copy(b[0], b[0] + 4, &basis_u_[4 * static_cast<std::size_t>(r)]);
+    }
+  }
+  std::vector<double> kv_;
+  const Point_3* poles_;
+  int poles_u_, k_;
+  std::vector<int> span_u_;      // the knot span of each column
+  std::vector<double> basis_u_;  // its four basis functions
+};
+
+}  // namespace internal
 
 /// The deviation of one surface.
 struct Patch_deviation {
@@ -136,10 +193,20 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
             : nullptr;  // a surface of another partition: the tree
     std::vector<double> distances(static_cast<std::size_t>(rows) * columns);
     std::vector<Point_3> points(keep ? distances.size() : 0);
+    using Surface = std::decay_t<decltype(s)>;
+    constexpr bool by_rows = std::is_constructible<internal::Lattice_rows, const Surface&, int>::value;
+    std::optional<internal::Lattice_rows> lattice;
+    if constexpr (by_rows) lattice.emplace(s, k);
     internal::parallel_for(tbb::blocked_range<int>(0, rows), [&](const tbb::blocked_range<int>& range) {
-      for (int t = range.begin(); t != range.end(); ++t)
+      std::vector<Point_3> blend, row(static_cast<std::size_t>(columns));
+      for (int t = range.begin(); t != range.end(); ++t) {
+        if constexpr (by_rows) {
+          lattice->row(t, blend, row.data());
+        } else {
+          for (int r = 0; r < columns; ++r) row[r] = s.point(static_cast<double>(r) / k, static_cast<double>(t) / k);
+        }
         for (int r = 0; r < columns; ++r) {
-          const Point_3 p = s.point(static_cast<double>(r) / k, static_cast<double>(t) / k);
+          const Point_3& p = row[r];
           const std::size_t at = static_cast<std::size_t>(t) * columns + r;
           distances[at] =
               grid ? distance.from_face(
@@ -147,6 +214,7 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
                    : distance(p);
           if (keep) points[at] = p;
         }
+      }
     });
     Patch_deviation& d = patches[index];
     d.patch = surfaces[index].patch;

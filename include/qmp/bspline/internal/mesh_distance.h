@@ -22,7 +22,7 @@
 // around the corner is the larger). Otherwise (a sample far from its quad: thin walls, folds, a
 // large deviation) the AABB tree is asked, with the best local point as its starting bound. The
 // `ring` bounds come from one traversal of the tree per face (the nearest triangle outside the
-// ring, searched only up to twice the face's radius: no sample of a good fit needs more); `own` is
+// ring, searched only up to the face's radius: no sample of a good fit needs more); `own` is
 // then the smallest of `ring[0]` and the distances from c to the ring's other triangles.
 //
 // Distances in the local search come from `closest_point_on_triangle()`, the tree's from CGAL's
@@ -105,6 +105,13 @@ class Mesh_distance {
       first_triangle_.assign(face_count + 1, 0);
       centre_.assign(face_count, Point_3::Zero());
     }
+    std::size_t triangle_count = 0;  // at most: reserved, so that no copy doubles the peak memory
+    for (auto f : faces(g)) {
+      const auto around = CGAL::halfedges_around_face(halfedge(f, g), g);
+      triangle_count += static_cast<std::size_t>(std::distance(around.begin(), around.end()));
+    }
+    triangles_.reserve(triangle_count);
+    if (local) triangle_face_.reserve(triangle_count);
     std::vector<K::Point_3> corners;
     for (std::size_t i = 0; i < face_count; ++i) {
       if (local) first_triangle_[i] = static_cast<std::uint32_t>(triangles_.size());
@@ -249,9 +256,13 @@ class Mesh_distance {
       const auto ring_begin = mesh.ring_.begin() + mesh.ring_first_[self];
       const auto ring_end = mesh.ring_.begin() + mesh.ring_first_[self + 1];
       if (std::find(ring_begin, ring_end, f) != ring_end) return;
+      const Point_3 a = mesh.point(t, 0), b = mesh.point(t, 1), c = mesh.point(t, 2);
+      const Point_3 low = a.cwiseMin(b).cwiseMin(c), high = a.cwiseMax(b).cwiseMax(c);
       for (int i = 0; i < count; ++i) {
-        const Point_3 x = closest_point_on_triangle(origin[i], mesh.point(t, 0), mesh.point(t, 1), mesh.point(t, 2));
-        best[i] = std::min(best[i], (origin[i] - x).squaredNorm());
+        // The triangle's box first: most triangles reached are beyond most origins' bounds.
+        const Point_3 outside = (low - origin[i]).cwiseMax(origin[i] - high).cwiseMax(0.0);
+        if (outside.squaredNorm() >= best[i]) continue;
+        best[i] = std::min(best[i], (origin[i] - closest_point_on_triangle(origin[i], a, b, c)).squaredNorm());
       }
     }
     template <typename Node>
@@ -278,11 +289,15 @@ class Mesh_distance {
       for (int k = 0; k < 2; ++k) radius = std::max(radius, (point(t, k) - c).squaredNorm());
     radius_[f] = up(std::sqrt(radius));
     if (first == end) return;  // no triangle: always the tree
-    // Beyond twice the face's radius no sample of a good fit needs a clearance.
-    Outside_ring search{*this, f, 1, {c}, {4 * radius}};
+    // The face lies within its radius of c and of its nearest corner at every point, so clearances
+    // of one radius around c and each corner together cover it, for samples whose distance is a
+    // fraction of the radius; no sample of a good fit needs more, and a wider search costs as the
+    // square of its reach.
+    const double reach = clearance_reach * clearance_reach * radius;
+    Outside_ring search{*this, f, 1, {c}, {reach}};
     for (std::uint32_t t = first; t != end && search.count < 5; ++t) {
       search.origin[search.count] = point(t, 0);
-      search.best[search.count++] = 4 * radius;
+      search.best[search.count++] = reach;
     }
     tree_.traversal(K::Point_3(c.x(), c.y(), c.z()), search);
     double own = search.best[0];
@@ -294,7 +309,8 @@ class Mesh_distance {
     for (int i = 0; i < search.count; ++i) result.ring[i] = down(std::sqrt(search.best[i]));
   }
 
-  std::vector<Triangle> triangles_;  // the tree refers to them: declared before it
+  static constexpr double clearance_reach = 1;  // the clearances are searched up to this many face radii
+  std::vector<Triangle> triangles_;             // the tree refers to them: declared before it
   Tree tree_;
   CGAL::Bbox_3 bbox_;
   // local search only
