@@ -21,8 +21,9 @@
 // p lies in one of the `ring` balls, around c or a corner (near a corner of a thin quad, the ball
 // around the corner is the larger). Otherwise (a sample far from its quad: thin walls, folds, a
 // large deviation) the AABB tree is asked, with the best local point as its starting bound. The
-// `ring` bounds come from one traversal of the tree per face (the nearest triangle outside the
-// ring, searched only up to the face's radius: no sample of a good fit needs more); `own` is
+// `ring` bounds come from a traversal of the tree per face (the nearest triangle outside the
+// ring, searched only up to 1.5 times the face's radius from c, and from the corners only where
+// that finds one: no sample of a good fit needs more); `own` is
 // then the smallest of `ring[0]` and the distances from c to the ring's other triangles.
 //
 // Distances in the local search come from `closest_point_on_triangle()`, the tree's from CGAL's
@@ -289,28 +290,34 @@ class Mesh_distance {
       for (int k = 0; k < 2; ++k) radius = std::max(radius, (point(t, k) - c).squaredNorm());
     radius_[f] = up(std::sqrt(radius));
     if (first == end) return;  // no triangle: always the tree
-    // The face lies within its radius of c and of its nearest corner at every point, so clearances
-    // of one radius around c and each corner together cover it, for samples whose distance is a
-    // fraction of the radius; no sample of a good fit needs more, and a wider search costs as the
-    // square of its reach.
-    const double reach = clearance_reach * clearance_reach * radius;
-    Outside_ring search{*this, f, 1, {c}, {reach}};
-    for (std::uint32_t t = first; t != end && search.count < 5; ++t) {
-      search.origin[search.count] = point(t, 0);
-      search.best[search.count++] = reach;
-    }
-    tree_.traversal(K::Point_3(c.x(), c.y(), c.z()), search);
-    double own = search.best[0];
+    // Around c first, up to 1.5 radii: the face lies within one radius of c, so this clearance
+    // certifies every sample of the face whose distance is under half a radius, and no sample of
+    // a good fit needs more (a wider search costs as the square of its reach). Only where a face
+    // outside the ring comes closer (thin quads, thin walls) are the corners searched too, each up
+    // to one radius: every point of the face is within one radius of a corner.
+    const double centre_reach = 2.25 * radius;
+    Outside_ring around_centre{*this, f, 1, {c}, {centre_reach}};
+    const K::Point_3 query(c.x(), c.y(), c.z());  // unused by the search, which has its origins
+    tree_.traversal(query, around_centre);
+    Clearances& result = clearances_[f];
+    result.ring[0] = down(std::sqrt(around_centre.best[0]));
+    if (around_centre.best[0] < centre_reach) {
+      Outside_ring around_corners{*this, f, 0, {}, {}};
+      for (std::uint32_t t = first; t != end && around_corners.count < 4; ++t) {
+        around_corners.origin[around_corners.count] = point(t, 0);
+        around_corners.best[around_corners.count++] = radius;
+      }
+      tree_.traversal(query, around_corners);
+      for (int i = 0; i < around_corners.count; ++i) result.ring[1 + i] = down(std::sqrt(around_corners.best[i]));
+    }  // else the corners' clearances stay 0: the centre's covers the face
+    double own = around_centre.best[0];
     for (std::uint32_t k = ring_first_[f]; k != ring_first_[f + 1]; ++k)
       for (std::uint32_t t = first_triangle_[ring_[k]]; t != first_triangle_[ring_[k] + 1]; ++t)
         own = std::min(own, (c - closest_point_on_triangle(c, point(t, 0), point(t, 1), point(t, 2))).squaredNorm());
-    Clearances& result = clearances_[f];
     result.own = down(std::sqrt(own));
-    for (int i = 0; i < search.count; ++i) result.ring[i] = down(std::sqrt(search.best[i]));
   }
 
-  static constexpr double clearance_reach = 1;  // the clearances are searched up to this many face radii
-  std::vector<Triangle> triangles_;             // the tree refers to them: declared before it
+  std::vector<Triangle> triangles_;  // the tree refers to them: declared before it
   Tree tree_;
   CGAL::Bbox_3 bbox_;
   // local search only
