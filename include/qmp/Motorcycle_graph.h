@@ -186,6 +186,28 @@ class Motorcycle_graph {
     return s_.last_removal;
   }
 
+  /// Flat path removal judged by `accept` instead of G_W and eta: every path is tried once (by
+  /// decreasing F(W); cut paths and feature-curve parts never), the smoothness criterion and the
+  /// grid test apply as in `remove_flat_paths()`, and `accept(const Motorcycle_graph&)` is called
+  /// on each removal that passes them, with this graph holding it (`patch_labels()` gives its
+  /// patches): `true` keeps it, `false` undoes it. The tolerance layout
+  /// (qmp/bspline/tolerance_layout.h) judges by the deviation of the fitted surfaces. Named
+  /// parameters as for `remove_flat_paths()` (`eta` is not read).
+  template <typename Accept, typename NamedParameters = parameters::Default_named_parameters>
+  Removal_statistics remove_paths_if(const Accept& accept, const NamedParameters& np = parameters::default_values()) {
+    const internal::Removal_parameters options = internal::Removal_parameters::from(np);
+    const internal::Removal_judge judge{[&] {
+      s_.patches.invalidate();  // the labels of the applied removal
+      return static_cast<bool>(accept(static_cast<const Motorcycle_graph&>(*this)));
+    }};
+    s_.last_removal = s_.with_flipper(options.cost, [&](auto& flipper) {
+      using Flipper = std::decay_t<decltype(flipper)>;
+      return internal::Flat_path_remover<typename Flipper::Speed, Seed_order>(s_.topology, s_.tracing, flipper)
+          .run(options, s_.vertex_points(), s_.traits, judge);
+    });
+    return s_.last_removal;
+  }
+
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
   void clear_paths() {
     s_.patches.invalidate();

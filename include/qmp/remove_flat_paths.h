@@ -21,7 +21,10 @@
 /// The remover is `internal::Flat_path_remover` (internal/Flat_path_remover.h), which applies and
 /// undoes its removals with path flipping's PF operation and tests the kinks itself
 /// (`internal::boundary_kink()`, on the mesh's points and the angle `smooth_angle` of its
-/// parameters); `Motorcycle_graph::remove_flat_paths()` runs it. Its statistics are
+/// parameters); `Motorcycle_graph::remove_flat_paths()` runs it. `Motorcycle_graph::remove_paths_if()`
+/// runs it with another judge in place of G_W and eta (`internal::Removal_judge`): the tolerance
+/// layout of the B-spline module (qmp/bspline/tolerance_layout.h) keeps a removal by the deviation
+/// of the fitted surfaces. Its statistics are
 /// `Removal_statistics` (partition_types.h).
 #ifndef QMP_REMOVE_FLAT_PATHS_H
 #define QMP_REMOVE_FLAT_PATHS_H

@@ -81,6 +81,45 @@ double parse_angle(const std::string& option, const std::string& text, double lo
   return angle;
 }
 
+/// A tolerance: a length relative to the mesh's bounding-box diagonal or in the mesh's units.
+struct Tolerance_value {
+  double value = 0;
+  bool absolute = false;  ///< in the mesh's units; else a fraction of the diagonal
+};
+
+/// The tolerance `text` given to `option`: a bare number is a fraction of the bounding-box
+/// diagonal in (0, 1) (`0.002`), a number with `%` a percentage of it (`0.2%`, in (0, 100)), a
+/// number with the unit `units` a length in the mesh's units (`0.05units`, > 0). A bare number of
+/// 1 or more would be the whole part or more: surely a percentage or a length, refused with the
+/// two spellings to choose from. \throws Error otherwise.
+template <typename Error = std::invalid_argument>
+Tolerance_value parse_tolerance(const std::string& option, const std::string& text) {
+  auto ends_with = [&](const std::string& unit) {
+    return text.size() > unit.size() && text.compare(text.size() - unit.size(), unit.size(), unit) == 0;
+  };
+  const bool percent = ends_with("%"), units = ends_with("units");
+  const std::string number = text.substr(0, text.size() - (percent ? 1 : units ? 5 : 0));
+  double value = 0;
+  if (!read_finite_number(number, value))
+    throw Error("option " + option +
+                " needs a tolerance: a fraction of the bounding-box diagonal (0.002), a percentage of it (0.2%) or a "
+                "length in the mesh's units (0.05units), not '" +
+                text + "'");
+  if (!(value > 0)) throw Error("option " + option + " needs a tolerance above 0, not '" + text + "'");
+  if (units) return {value, true};
+  if (percent) {
+    if (!(value < 100))
+      throw Error("option " + option + " needs a percentage of the bounding-box diagonal below 100, not '" + text +
+                  "'");
+    return {value / 100, false};
+  }
+  if (!(value < 1))
+    throw Error("option " + option + ": '" + text +
+                "' as a fraction of the bounding-box diagonal would be the whole part or more; write " + text +
+                "% for a percentage of the diagonal or " + text + "units for a length in the mesh's units");
+  return {value, false};
+}
+
 }  // namespace qmp_common
 
 #endif  // QMP_COMMON_PARSE_NUMBER_H

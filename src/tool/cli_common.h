@@ -6,9 +6,13 @@
 
 #include <qmp/Partition_recorder.h>
 #include <qmp/partition_quad_mesh.h>
+#ifdef QMP_WITH_BSPLINE
+#include <qmp/bspline/tolerance_layout.h>
+#endif
 
 #include <parse_number.h>
 #include <partition_settings.h>
+#include <nlohmann/json.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/Color.h>
@@ -19,6 +23,8 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -88,8 +94,12 @@ struct Partition_options {
   double eta = 0;                  // removal: paths with F > eta
   bool smoothness = true;          // removal: the boundary smoothness criterion
   double smooth_angle = 25 * boost::math::constants::pi<double>() / 180;  // radians
-  bool stages = false;             // also run the methods before this one (mcg, sc, pf), for the report
-  std::vector<std::string> given;  // the options given on the command line, for check()
+  bool stages = false;  // also run the methods before this one (mcg, sc, pf), for the report
+  std::optional<qmp_common::Tolerance_value> tolerance;  // --tolerance: the tolerance layout (fc, qmp fit's surfaces)
+  int fit_samples_per_quad = 8;      // of the tolerance layout's deviation (qmp fit's --samples-per-quad)
+  double fit_feature_angle = 0.4;    // of its watertight fit (qmp fit's --feature-angle)
+  bool fit_exact_deviation = false;  // of its last measure (qmp fit's --exact-deviation)
+  std::vector<std::string> given;    // the options given on the command line, for check()
 
   /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
   /// fc, `--smooth-angle` without removal or with `--no-smoothness`, `--stages` with mcg, `--seed`
@@ -185,7 +195,42 @@ struct Partition_outcome {
   bool has_removal = false;
   qmp::Removal_statistics removal;
   Paper_table table;  // for fc
+#ifdef QMP_WITH_BSPLINE
+  std::optional<qmp::bspline::Tolerance_layout> tolerance;  // with --tolerance
+#endif
 };
+
+#ifdef QMP_WITH_BSPLINE
+/// The tolerance layout's figures for the reports (doc/tolerance.md).
+inline nlohmann::ordered_json tolerance_json(const qmp::bspline::Tolerance_layout& t) {
+  return {{"tolerance", t.tolerance},
+          {"tolerance_relative", t.bbox_diagonal > 0 ? t.tolerance / t.bbox_diagonal : 0.0},
+          {"patches_before", t.patches_before},
+          {"patches", t.patches},
+          {"removed", t.removed},
+          {"tried", t.tried},
+          {"refused_by_kink", t.removal.rejected_kink},
+          {"refused_by_structure", t.removal.rejected_structure},
+          {"refused_by_deviation", t.refused_deviation},
+          {"refused_frozen", t.refused_frozen},
+          {"patches_fitted", t.patches_fitted},
+          {"rounds", t.rounds},
+          {"frozen_faces", t.frozen_faces},
+          {"max_deviation", t.deviation.max},
+          {"max_deviation_relative", t.deviation.max_relative},
+          {"within_tolerance", t.within_tolerance}};
+}
+
+/// One line: the paper's patches, the tolerance layout's, and its deviation.
+inline std::string tolerance_summary(const qmp::bspline::Tolerance_layout& t) {
+  std::ostringstream out;
+  out << "tolerance " << t.tolerance << " (" << t.tolerance / t.bbox_diagonal
+      << " of the diagonal): " << t.patches_before << " -> " << t.patches << " patches, max deviation "
+      << t.deviation.max << " (" << t.deviation.max_relative << "), " << t.rounds
+      << (t.rounds == 1 ? " round" : " rounds") << "\n";
+  return out.str();
+}
+#endif
 
 /// Reads `input`, partitions it and checks the result; calls `options.check()` first.
 /// \throws Usage_error, qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition

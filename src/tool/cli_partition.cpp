@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -367,6 +368,10 @@ const char* const partition_options_help =
     "    --smooth-angle P     removal: a path is kept where removing it would leave a kink above P,\n"
     "                         P in [0, pi] (default 25deg = 0.436)\n"
     "    --no-smoothness      removal: no smoothness criterion\n"
+    "    --tolerance T        fc: then remove paths while every watertight surface of qmp fit stays\n"
+    "                         within T of the mesh, for fewer patches (doc/bspline.md); T is a\n"
+    "                         fraction of the bounding-box diagonal (0.002), a percentage of it\n"
+    "                         (0.2%), or a length in the mesh's units (0.05units)\n"
     "  Angles (--epsilon, --rho, --smooth-angle, and --feature-angle of qmp fit) are radians, or take\n"
     "  the unit deg or rad: 25deg, 0.436rad; a bare number above pi is refused as surely degrees.\n"
     "  An option that does nothing with the chosen method (--tau without fc, --smooth-angle with\n"
@@ -415,6 +420,8 @@ bool parse_option(const std::vector<std::string>& args, std::size_t& i, Partitio
     options.smooth_angle = angle();
   } else if (a == "--no-smoothness") {
     options.smoothness = false;
+  } else if (a == "--tolerance") {
+    options.tolerance = qmp_common::parse_tolerance<Usage_error>(a, value());
   } else if (a == "--search") {
     const std::string& s = value();
     if (s == "greedy")
@@ -460,7 +467,7 @@ void Partition_options::check() const {
     throw Usage_error("option --seed seeds the random search: it needs --search random");
   const bool fc = method == "fc";
   for (const char* o : {"--tau", "--feature-length", "--tagging-distance", "--no-tagging", "--remove-flat",
-                        "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness"})
+                        "--no-remove-flat", "--eta", "--smooth-angle", "--no-smoothness", "--tolerance"})
     if (has(o) && !fc) throw Usage_error(std::string("option ") + o + " applies to --method fc only, not " + method);
   for (const char* o : {"--feature-length", "--tagging-distance"})
     if (has(o) && has("--tau"))
@@ -473,6 +480,12 @@ void Partition_options::check() const {
       throw Usage_error(std::string("option ") + o + " applies to flat path removal, which --no-remove-flat turns off");
   if (has("--smooth-angle") && !smoothness)
     throw Usage_error("option --smooth-angle sets the smoothness criterion, which --no-smoothness turns off");
+#ifndef QMP_WITH_BSPLINE
+  if (has("--tolerance"))
+    throw Usage_error(
+        "option --tolerance judges layouts by their fitted surfaces, and this qmp was built without the "
+        "B-spline module");
+#endif
 }
 
 qmp::Method Partition_options::method_enum() const { return qmp::to_method(method); }
@@ -574,6 +587,40 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
                                         options.stages ? &mg : nullptr));
     }
     if (method == qmp::Method::pf || method == qmp::Method::fc) out.flips = mg.last_flip_statistics();
+#ifdef QMP_WITH_BSPLINE
+    if (options.tolerance) {
+      clock = std::chrono::steady_clock::now();  // the stages' times are the recorder's
+      namespace bp = qmp::bspline::parameters;
+      const auto fit = [&](const auto& tolerance) {
+        return bp::samples_per_quad(
+            options.fit_samples_per_quad,
+            bp::feature_angle(options.fit_feature_angle, bp::exact_deviation(options.fit_exact_deviation, tolerance)));
+      };
+      out.tolerance =
+          options.tolerance->absolute
+              ? qmp::bspline::reduce_to_tolerance(out.mesh, mg,
+                                                  fit(bp::absolute_tolerance(options.tolerance->value, np)))
+              : qmp::bspline::reduce_to_tolerance(out.mesh, mg, fit(bp::tolerance(options.tolerance->value, np)));
+      lap("tolerance");
+      const qmp::bspline::Tolerance_layout& t = *out.tolerance;
+      auto round_up = [](double x) {  // to 3 significant digits, so that the value suggested is enough
+        const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2);
+        return std::ceil(x / unit) * unit;
+      };
+      if (!t.within_tolerance) {
+        const qmp::bspline::Patch_deviation& worst =
+            *std::max_element(t.deviation.patches.begin(), t.deviation.patches.end(),
+                              [](const auto& a, const auto& b) { return a.max < b.max; });
+        std::ostringstream message;
+        message << input << ": the paper's layout itself deviates by " << t.deviation.max_relative
+                << " of the bounding-box diagonal (" << t.deviation.max << ", at patch " << worst.patch
+                << "), beyond the tolerance " << t.tolerance / t.bbox_diagonal << " (" << t.tolerance
+                << "): removing paths cannot bring it within; give --tolerance " << round_up(t.deviation.max_relative)
+                << " or more";
+        throw std::runtime_error(message.str());
+      }
+    }
+#endif
   });
   clock = std::chrono::steady_clock::now();
 

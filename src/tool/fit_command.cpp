@@ -148,6 +148,8 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
     }
   }
   if (o.input.empty()) throw Usage_error("qmp fit needs an input file");
+  if (partition.tolerance && !o.watertight)
+    throw Usage_error("option --tolerance bounds the deviation of the watertight surfaces, not of --surface uniform");
   if (std::find(partition.given.begin(), partition.given.end(), "--stages") != partition.given.end() && o.html.empty())
     throw Usage_error("option --stages adds the stages before the method to the page, and needs --html here");
 #ifndef QMP_WITH_OCCT
@@ -246,6 +248,7 @@ Json report_json(const Fit_options& o, const Partition_options& partition, const
   j["deviation"] = {{"max", d.max}, {"rms", d.rms}, {"max_relative", d.max_relative}, {"rms_relative", d.rms_relative}};
   j["continuity"] = continuity_json(c);
   if (!cad.empty()) j["cad"] = cad;
+  if (r.tolerance) j["tolerance"] = tolerance_json(*r.tolerance);
   Json patches = Json::array();
   for (const qmp::bspline::Patch_deviation& p : d.patches)
     patches.push_back({{"id", p.patch},
@@ -443,6 +446,9 @@ int run_fit(const std::vector<std::string>& args) {
   std::optional<tbb::global_control> threads;
   if (o.threads > 0) threads.emplace(tbb::global_control::max_allowed_parallelism, o.threads);
 
+  partition.fit_samples_per_quad = o.samples_per_quad;  // what the tolerance layout checks is what is exported
+  partition.fit_feature_angle = o.feature_angle;
+  partition.fit_exact_deviation = o.exact_deviation;
   Partition_outcome r = compute_partition(o.input, partition);
   std::vector<std::pair<std::string, double>> timings = r.timings_ms;
   auto clock = std::chrono::steady_clock::now();
@@ -464,7 +470,9 @@ int run_fit(const std::vector<std::string>& args) {
   namespace bp = qmp::bspline::parameters;
   std::vector<Patch_surface> surfaces;   // uniform
   qmp::bspline::Watertight_model model;  // watertight; the topology only for uniform
-  if (o.watertight) {
+  if (r.tolerance) {                     // the tolerance layout fitted and measured its result, as below
+    model = std::move(r.tolerance->model);
+  } else if (o.watertight) {
     model = qmp::bspline::fit_watertight(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
   } else {
     surfaces = qmp::bspline::fit_patches(r.mesh, face_patch);
@@ -474,7 +482,9 @@ int run_fit(const std::vector<std::string>& args) {
   const auto deviation_np = bp::samples_per_quad(
       o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty(),
                                            bp::exact_deviation(o.exact_deviation).face_patch_map(face_patch)));
-  const qmp::bspline::Deviation_report d = o.watertight
+  const bool keep_samples = !o.sampled.empty() || !o.html.empty();
+  const qmp::bspline::Deviation_report d = r.tolerance && !keep_samples ? std::move(r.tolerance->deviation)
+                                           : o.watertight
                                                ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
                                                : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
   lap("deviation");
@@ -492,6 +502,7 @@ int run_fit(const std::vector<std::string>& args) {
   // the summary, printed once the outputs are in place
   std::ostringstream summary;
   if (!o.quiet) {
+    if (r.tolerance) summary << tolerance_summary(*r.tolerance);
     summary << o.input << ": " << num_vertices(r.mesh) << " vertices, " << num_faces(r.mesh) << " quads; method "
             << partition.method << ": " << patch_count << " patches, one bicubic B-spline surface each ("
             << (o.watertight ? "watertight" : "uniform, each fitted alone") << ")\n"

@@ -230,6 +230,9 @@ Json report_json(const std::string& input, const Partition_options& options, con
     }
     report["parameters"]["tagging"] = options.tagging;
     report["parameters"]["remove_flat"] = options.remove_flat;
+#ifdef QMP_WITH_BSPLINE
+    if (r.tolerance) report["tolerance"] = tolerance_json(*r.tolerance);
+#endif
     Json curves = Json::array();
     for (const auto& c : r.feature_curves)
       curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
@@ -283,6 +286,9 @@ void print_summary(const std::string& input, const Partition_options& options, c
   if (options.method == "pf" || options.method == "fc")
     std::cout << "  path flipping: " << r.flips.iterations << " flips, " << r.flips.candidates_evaluated
               << " candidates evaluated\n";
+#ifdef QMP_WITH_BSPLINE
+  if (r.tolerance) std::cout << "  " << tolerance_summary(*r.tolerance);
+#endif
   std::cout << "every patch is a grid disk (checked)\n";
 }
 

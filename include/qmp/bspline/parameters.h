@@ -27,6 +27,8 @@ enum keep_samples_t { keep_samples };
 enum feature_angle_t { feature_angle };
 enum samples_per_edge_t { samples_per_edge };
 enum exact_deviation_t { exact_deviation };
+enum tolerance_t { tolerance };
+enum absolute_tolerance_t { absolute_tolerance };
 }  // namespace internal_np
 
 namespace bspline {
@@ -65,6 +67,40 @@ Named_parameters<K, qmp::internal_np::samples_per_edge_t> samples_per_edge(const
 template <typename K>
 Named_parameters<K, qmp::internal_np::exact_deviation_t> exact_deviation(const K& k) {
   return Named_parameters<K, qmp::internal_np::exact_deviation_t>(k);
+}
+
+/// The tolerance layout (tolerance_layout.h): the largest deviation allowed of every fitted
+/// surface, as a fraction of the mesh's bounding-box diagonal, in (0, 1).
+template <typename K>
+Named_parameters<K, qmp::internal_np::tolerance_t> tolerance(const K& k) {
+  return Named_parameters<K, qmp::internal_np::tolerance_t>(k);
+}
+
+/// The same bound in the mesh's units (> 0), instead of `tolerance`.
+template <typename K>
+Named_parameters<K, qmp::internal_np::absolute_tolerance_t> absolute_tolerance(const K& k) {
+  return Named_parameters<K, qmp::internal_np::absolute_tolerance_t>(k);
+}
+
+/// `tolerance(t)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::tolerance_t, CGAL::Named_function_parameters<T, Tag, Base>> tolerance(
+    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
+}
+
+/// `absolute_tolerance(t)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::absolute_tolerance_t, CGAL::Named_function_parameters<T, Tag, Base>>
+absolute_tolerance(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
+}
+
+/// `feature_angle(a)` followed by the parameters of the pack `np`.
+template <typename K, typename T, typename Tag, typename Base>
+Named_parameters<K, qmp::internal_np::feature_angle_t, CGAL::Named_function_parameters<T, Tag, Base>> feature_angle(
+    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
+  return {k, np};
 }
 
 /// `samples_per_quad(k)` followed by the parameters of the pack `np`.

@@ -16,6 +16,7 @@
 #include <boost/math/constants/constants.hpp>
 
 #include <cmath>
+#include <functional>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,15 @@ bool boundary_kink(const Quad_topology& m, const VertexPoints& points, int v, in
   return angle_cosine_below(d1, d2, std::cos(smooth_angle), traits);  // dihedral_angle_exceeds()
 }
 
+/// What decides a removal once it is applied and the regions it touched are grids. Without
+/// `accept` (the paper's rule), only paths with F(W) > eta are tried and a removal that raises G_W
+/// is undone. With it, every path is tried and `accept()`, called on the applied removal (the
+/// tracing state then holds it), keeps it or has it undone: the tolerance layout
+/// (qmp/bspline/tolerance_layout.h) judges by the deviation of the fitted surfaces.
+struct Removal_judge {
+  std::function<bool()> accept;
+};
+
 /// The remover; `points[v]` is the point of vertex v, for the kink test.
 template <typename SpeedPolicy, typename SeedOrder>
 class Flat_path_remover {
@@ -73,7 +83,9 @@ class Flat_path_remover {
       : m_(mesh), s_(state), flipper_(flipper) {}
 
   template <typename VertexPoints, typename GeomTraits>
-  Removal_statistics run(const Removal_parameters& options, const VertexPoints& points, const GeomTraits& traits) {
+  Removal_statistics run(const Removal_parameters& options, const VertexPoints& points, const GeomTraits& traits,
+                         const Removal_judge& judge = Removal_judge()) {
+    const bool by_cost = !judge.accept;
     auto kink = [&](int v, int h) { return boundary_kink(m_, points, v, h, options.smooth_angle, traits); };
     Removal_statistics stats;
     double g = flipper_.total_cost();
@@ -86,7 +98,7 @@ class Flat_path_remover {
     auto enqueue = [&](std::size_t p) {
       const double cost = options.cost(m_, s_.paths[p], flipper_.theta());
       ++version[p];
-      if (cost > options.eta && !tried[p]) queue.push(Queued{cost, static_cast<int>(p), version[p]});
+      if ((!by_cost || cost > options.eta) && !tried[p]) queue.push(Queued{cost, static_cast<int>(p), version[p]});
     };
     for (std::size_t p = 0; p < s_.paths.size(); ++p) enqueue(p);
     // what the removals read: kept up to date by commit_keeping_index(), restored by undo()
@@ -117,11 +129,15 @@ class Flat_path_remover {
         continue;
       }
       const double delta = flipper_.apply(typename Flipper::Candidate{best, static_cast<int>(k0)});
-      bool keep = delta <= 1e-9;
+      bool keep = !by_cost || delta <= 1e-9;
       if (!keep) ++stats.rejected_cost;
       if (keep && !flipper_.touched_regions_are_grids()) {
         keep = false;
         ++stats.rejected_structure;
+      }
+      if (keep && !by_cost && !judge.accept()) {
+        keep = false;
+        ++stats.rejected_cost;  // by the judge's measure
       }
       if (keep) {
         s_.for_each_changed_path([&](int p) {
