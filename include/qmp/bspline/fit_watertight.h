@@ -146,7 +146,9 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
   internal::record_tangent_planes(model, frame);
   // 4. The surfaces (with 5 and 6 along their sides, and 7).
   for (std::size_t pi = 0; pi < model.patches.size(); ++pi)
-    internal::fit_patch_surface(model.patches[pi], layout.grids[pi], vim, model, tangents, frame);
+    internal::Patch_surface_fit<FaceGraph, decltype(vim)>(model.patches[pi], layout.grids[pi], vim, model, tangents,
+                                                          frame)
+        .run();
   return model;
 }
 

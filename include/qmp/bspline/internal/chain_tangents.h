@@ -89,38 +89,52 @@ Chain_tangents chain_end_tangents(
   return tangents;
 }
 
+// One chain tangent end of a patch corner: the chain, which of its ends (`end`: the last), and the
+// sign (+1 or -1) that makes the tangent point along the patch's +u or +v.
+struct Corner_tangent {
+  std::size_t chain;
+  bool end;
+  double sign;
+};
+
+// The chain tangent ends of corner `corner` (0..3, counter-clockwise from (0, 0)) of patch `mp`:
+// its u side's, then its v side's.
+inline void corner_tangents(const Model_patch& mp, int corner, Corner_tangent& eu, Corner_tangent& ev) {
+  auto start = [&](int s) -> Corner_tangent {
+    const Model_side_piece& p = mp.sides[s].front();
+    return p.reversed ? Corner_tangent{p.chain, true, -1.0} : Corner_tangent{p.chain, false, 1.0};
+  };
+  auto end = [&](int s) -> Corner_tangent {
+    const Model_side_piece& p = mp.sides[s].back();
+    return p.reversed ? Corner_tangent{p.chain, false, -1.0} : Corner_tangent{p.chain, true, 1.0};
+  };
+  switch (corner) {
+    case 0:
+      eu = start(0), ev = start(3);
+      break;
+    case 1:
+      eu = end(0), ev = start(1);
+      break;
+    case 2:
+      eu = end(2), ev = end(1);
+      break;
+    default:
+      eu = start(2), ev = end(3);
+      break;
+  }
+}
+
 // Every patch with a corner at the junction must keep a proper corner once the tangents are
 // projected into the plane normal to `normal`: its u and v side tangents in the mesh's
 // orientation, not (nearly) parallel.
 inline bool corners_stay_proper(const Watertight_model& model, const std::vector<std::pair<std::size_t, int>>& corners,
                                 const Chain_tangents& tangents, const Point_3& normal) {
-  const std::vector<Point_3>&d0 = tangents.start, &d1 = tangents.end;
   bool proper = true;
   for (const auto& corner : corners) {
-    const Model_patch& mp = model.patches[corner.first];
-    auto start = [&](int s) {
-      const Model_side_piece& p = mp.sides[s].front();
-      return p.reversed ? Point_3(-d1[p.chain]) : d0[p.chain];
-    };
-    auto end = [&](int s) {
-      const Model_side_piece& p = mp.sides[s].back();
-      return p.reversed ? Point_3(-d0[p.chain]) : d1[p.chain];
-    };
-    Point_3 tu, tv;
-    switch (corner.second) {
-      case 0:
-        tu = start(0), tv = start(3);
-        break;
-      case 1:
-        tu = end(0), tv = start(1);
-        break;
-      case 2:
-        tu = end(2), tv = end(1);
-        break;
-      default:
-        tu = start(2), tv = end(3);
-        break;
-    }
+    Corner_tangent eu{}, ev{};
+    corner_tangents(model.patches[corner.first], corner.second, eu, ev);
+    const Point_3 tu = eu.sign * (eu.end ? tangents.end : tangents.start)[eu.chain];
+    const Point_3 tv = ev.sign * (ev.end ? tangents.end : tangents.start)[ev.chain];
     if (!(tu.cross(tv).dot(normal) > 0.1 * tu.norm() * tv.norm())) proper = false;
   }
   return proper;

@@ -84,29 +84,10 @@ class Corner_frames {
   // The chain tangent ends of a corner (u side first), with the sign that makes them point
   // along +u and +v.
   void corner_ends(const Corner_ref& c, End_ref& eu, End_ref& ev) const {
-    const Model_patch& mp = model.patches[c.patch];
-    auto start = [&](int s) -> End_ref {
-      const Model_side_piece& p = mp.sides[s].front();
-      return p.reversed ? End_ref{&d1[p.chain], -1.0, p.chain} : End_ref{&d0[p.chain], 1.0, p.chain};
-    };
-    auto end = [&](int s) -> End_ref {
-      const Model_side_piece& p = mp.sides[s].back();
-      return p.reversed ? End_ref{&d0[p.chain], -1.0, p.chain} : End_ref{&d1[p.chain], 1.0, p.chain};
-    };
-    switch (c.corner) {
-      case 0:
-        eu = start(0), ev = start(3);
-        break;
-      case 1:
-        eu = end(0), ev = start(1);
-        break;
-      case 2:
-        eu = end(2), ev = end(1);
-        break;
-      default:
-        eu = start(2), ev = end(3);
-        break;
-    }
+    Corner_tangent tu{}, tv{};
+    corner_tangents(model.patches[c.patch], c.corner, tu, tv);
+    eu = End_ref{&(tu.end ? d1 : d0)[tu.chain], tu.sign, tu.chain};
+    ev = End_ref{&(tv.end ? d1 : d0)[tv.chain], tv.sign, tv.chain};
   }
 
   // The normal a corner turns about: the prescribed plane's, else its corner quad's.
