@@ -4,7 +4,8 @@
 // this file converts, computes without the GIL and converts back.
 //
 // One translation unit (it includes CGAL, the fitting module and the viewer's header): one
-// ~30 s compile.
+// ~30 s compile. That is why it is over 600 lines: split over several files, each would cost a
+// CGAL compile of its own.
 #include "html_view.h"  // the tool's viewer library: write_partition_html, view_report (src/tool)
 
 #include <qmp/IO/read_quad_mesh.h>
@@ -456,7 +457,7 @@ py::dict layout_dict(const Partition_result& r) {
 struct Fitted_model {
   std::shared_ptr<Partition_result> partition;
   bool watertight = true;
-  int samples_per_quad = 8;
+  int samples_per_quad = qmp::bspline::defaults::samples_per_quad;
   qmp::bspline::Watertight_model model;  // the topology only, when not watertight
   std::vector<qmp::bspline::Patch_surface> surfaces;
   qmp::bspline::Deviation_report deviation;

@@ -94,12 +94,14 @@ struct Partition_options {
   double eta = qmp::defaults::eta;              // removal: paths with F > eta
   bool smoothness = qmp::defaults::smoothness;  // removal: the boundary smoothness criterion
   double smooth_angle = qmp::defaults::smooth_angle;  // radians
-  bool stages = false;             // also run the methods before this one (mcg, sc, pf), for the report
+  bool stages = false;  // also run the methods before this one (mcg, sc, pf), for the report
   std::optional<qmp_common::Tolerance_value> tolerance;  // --tolerance: the tolerance layout (fc, qmp fit's surfaces)
-  int fit_samples_per_quad = 8;      // of the tolerance layout's deviation (qmp fit's --samples-per-quad)
-  double fit_feature_angle = 0.4;    // of its watertight fit (qmp fit's --feature-angle)
-  bool fit_exact_deviation = false;  // of its last measure (qmp fit's --exact-deviation)
-  std::vector<std::string> given;  // the options given on the command line, for check()
+  int fit_samples_per_quad =
+      qmp::bspline::defaults::samples_per_quad;  // of the tolerance layout's deviation (qmp fit's --samples-per-quad)
+  double fit_feature_angle =
+      qmp::bspline::defaults::feature_angle;  // of its watertight fit (qmp fit's --feature-angle)
+  bool fit_exact_deviation = false;           // of its last measure (qmp fit's --exact-deviation)
+  std::vector<std::string> given;             // the options given on the command line, for check()
 
   /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
   /// fc, `--smooth-angle` without removal or with `--no-smoothness`, `--stages` with mcg, `--seed`

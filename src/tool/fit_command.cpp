@@ -89,9 +89,9 @@ using qmp::bspline::Patch_surface;
 struct Fit_options {
   std::string input, report, surfaces, sampled, step, iges;
   std::string html;  // --html (the HTML viewer hook)
-  int samples_per_quad = 8;
+  int samples_per_quad = qmp::bspline::defaults::samples_per_quad;
   bool watertight = true;
-  double feature_angle = 0.4;
+  double feature_angle = qmp::bspline::defaults::feature_angle;
   bool quiet = false;
   int threads = 0;  // 0: oneTBB's default, all cores
   bool exact_deviation = false;

@@ -1,22 +1,24 @@
-// Clamped cubic B-spline curves and bicubic surfaces with non-uniform knots (multiplicities up to
-// three), the representation of the watertight fitting (fit_watertight.h), and the curve
-// interpolation that it builds them with. Eigen only, no CGAL: the OpenCASCADE exporter uses it.
-//
-// Knots. A curve over [0, m] has the breakpoints 0, 1, ..., m (the grid parameters: vertex i of a
-// patch side at t = i, as the paper parametrises its grids), multiplicity 4 at both ends (clamped:
-// the curve starts and ends at its first and last control points, with derivative 3 (P_1 - P_0)),
-// 1 at interior breakpoints and 3 at *junction* breakpoints, where the curve is only C0 in general
-// (a patch side made of several boundary chains: the side is exactly the chain curves put end to
-// end). With J junctions it has m + 3 + 2J control points.
-//
-// Interpolation (`internal::Spline_system`). The control points are fixed by m + 3 + 2J linear
-// conditions: the value at each breakpoint 0..m (m + 1), the first derivative at both ends (2),
-// and at each junction either two more given first derivatives, from the left and from the right
-// (a *break*: the two pieces are independent complete cubic splines), or C1 and C2 continuity
-// (a *smooth* junction: the curve is then the ordinary C2 cubic spline, the junction a knot of
-// multiplicity three only because another curve of the same surface needs it there). With given
-// end derivatives this is the complete ("clamped") cubic spline interpolant on each piece, unique,
-// and linear in the data: the same data give the same curve, whichever surface computes it.
+/// \file Bspline_surface.h
+/// \ingroup PkgQmpBspline
+/// Clamped cubic B-spline curves and bicubic surfaces with non-uniform knots (multiplicities up to
+/// three), the representation of the watertight fitting (fit_watertight.h), and the curve
+/// interpolation that it builds them with. Eigen only, no CGAL: the OpenCASCADE exporter uses it.
+///
+/// Knots. A curve over [0, m] has the breakpoints 0, 1, ..., m (the grid parameters: vertex i of a
+/// patch side at t = i, as the paper parametrises its grids), multiplicity 4 at both ends (clamped:
+/// the curve starts and ends at its first and last control points, with derivative 3 (P_1 - P_0)),
+/// 1 at interior breakpoints and 3 at *junction* breakpoints, where the curve is only C0 in general
+/// (a patch side made of several boundary chains: the side is exactly the chain curves put end to
+/// end). With J junctions it has m + 3 + 2J control points.
+///
+/// Interpolation (`internal::Spline_system`). The control points are fixed by m + 3 + 2J linear
+/// conditions: the value at each breakpoint 0..m (m + 1), the first derivative at both ends (2),
+/// and at each junction either two more given first derivatives, from the left and from the right
+/// (a *break*: the two pieces are independent complete cubic splines), or C1 and C2 continuity
+/// (a *smooth* junction: the curve is then the ordinary C2 cubic spline, the junction a knot of
+/// multiplicity three only because another curve of the same surface needs it there). With given
+/// end derivatives this is the complete ("clamped") cubic spline interpolant on each piece, unique,
+/// and linear in the data: the same data give the same curve, whichever surface computes it.
 #ifndef QMP_BSPLINE_BSPLINE_SURFACE_H
 #define QMP_BSPLINE_BSPLINE_SURFACE_H
 

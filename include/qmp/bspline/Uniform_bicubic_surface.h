@@ -1,25 +1,27 @@
-// Uniform bicubic B-spline surfaces: the surface type of the fitting module, its evaluation and
-// derivatives, and the interpolation of an (m+1) x (n+1) grid of points by two-stage curve blending
-// under the free-end condition, as in section 5 ("B-spline Surface Fitting") of
-//
-//   E. Gunpinar, M. Moriguchi, H. Suzuki, Y. Ohtake, Feature-aware partitions from
-//   motorcycle graph, Computer-Aided Design 47 (2014).
-//
-// This header depends on Eigen only (no CGAL): the OpenCASCADE exporter, a compiled component, is
-// built against it without paying for CGAL.
-//
-// The math (doc/bspline.md has the derivation). A uniform cubic B-spline with control points
-// C_0 .. C_{m+2} has m polynomial spans; with the parameter t of the grid (t = i at data point i),
-// its value at t = i is (C_i + 4 C_{i+1} + C_{i+2}) / 6. Interpolating P_0 .. P_m gives m+1
-// equations for m+3 unknowns; the paper closes the system with the free-end rows C_0 - C_1 = 0 and
-// C_{m+2} - C_{m+1} = 0. (The paper's right-hand side lists 6 P_0 .. 6 P_{m+1}, one point too many for
-// m+3 rows: the middle rows are the m+1 interpolation conditions at P_0 .. P_m, as its second system,
-// 6 C_{i,0} .. 6 C_{i,n}, has it.) Eliminating C_0 and C_{m+2} leaves a tridiagonal system with
-// diagonal (5, 4, ..., 4, 5) and off-diagonals 1: strictly diagonally dominant, hence non-singular
-// for every m >= 1, and in particular for the strips one or two quads wide that motorcycle graphs
-// produce. The surface is the tensor product: each row of the grid is interpolated first
-// (P_{.,j} -> C_{.,j}), then each column of those control points (C_{i,.} -> V_{i,.}); since the
-// column curves interpolate C_{i,j} at v = j, S(i, j) = sum_a B_a(i) C_{a,j} = P_{i,j} exactly.
+/// \file Uniform_bicubic_surface.h
+/// \ingroup PkgQmpBspline
+/// Uniform bicubic B-spline surfaces: the surface type of the fitting module, its evaluation and
+/// derivatives, and the interpolation of an (m+1) x (n+1) grid of points by two-stage curve blending
+/// under the free-end condition, as in section 5 ("B-spline Surface Fitting") of
+///
+///   E. Gunpinar, M. Moriguchi, H. Suzuki, Y. Ohtake, Feature-aware partitions from
+///   motorcycle graph, Computer-Aided Design 47 (2014).
+///
+/// This header depends on Eigen only (no CGAL): the OpenCASCADE exporter, a compiled component, is
+/// built against it without paying for CGAL.
+///
+/// The math (doc/bspline.md has the derivation). A uniform cubic B-spline with control points
+/// C_0 .. C_{m+2} has m polynomial spans; with the parameter t of the grid (t = i at data point i),
+/// its value at t = i is (C_i + 4 C_{i+1} + C_{i+2}) / 6. Interpolating P_0 .. P_m gives m+1
+/// equations for m+3 unknowns; the paper closes the system with the free-end rows C_0 - C_1 = 0 and
+/// C_{m+2} - C_{m+1} = 0. (The paper's right-hand side lists 6 P_0 .. 6 P_{m+1}, one point too many for
+/// m+3 rows: the middle rows are the m+1 interpolation conditions at P_0 .. P_m, as its second system,
+/// 6 C_{i,0} .. 6 C_{i,n}, has it.) Eliminating C_0 and C_{m+2} leaves a tridiagonal system with
+/// diagonal (5, 4, ..., 4, 5) and off-diagonals 1: strictly diagonally dominant, hence non-singular
+/// for every m >= 1, and in particular for the strips one or two quads wide that motorcycle graphs
+/// produce. The surface is the tensor product: each row of the grid is interpolated first
+/// (P_{.,j} -> C_{.,j}), then each column of those control points (C_{i,.} -> V_{i,.}); since the
+/// column curves interpolate C_{i,j} at v = j, S(i, j) = sum_a B_a(i) C_{a,j} = P_{i,j} exactly.
 #ifndef QMP_BSPLINE_UNIFORM_BICUBIC_SURFACE_H
 #define QMP_BSPLINE_UNIFORM_BICUBIC_SURFACE_H
 

@@ -1,6 +1,8 @@
-// The result of watertight fitting (fit_watertight.h): one bicubic surface per patch and one cubic
-// curve per boundary chain, with the topology that says which chains bound which surface. Eigen
-// only (the OpenCASCADE exporter builds its B-rep from it).
+/// \file Watertight_model.h
+/// \ingroup PkgQmpBspline
+/// The result of watertight fitting (fit_watertight.h): one bicubic surface per patch and one cubic
+/// curve per boundary chain, with the topology that says which chains bound which surface. Eigen
+/// only (the OpenCASCADE exporter builds its B-rep from it).
 #ifndef QMP_BSPLINE_WATERTIGHT_MODEL_H
 #define QMP_BSPLINE_WATERTIGHT_MODEL_H
 

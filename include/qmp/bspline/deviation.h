@@ -1,17 +1,19 @@
-// How far fitted B-spline surfaces are from the quad mesh they were fitted to: the measure behind
-// Figs. 13 and 14 of Gunpinar et al., Feature-aware partitions from motorcycle graph (CAD
-// 2014, section 5), whose point is that partitions whose boundaries follow the feature curves fit
-// better, because a smooth bicubic patch cannot follow a sharp crease inside it.
-//
-// Each surface is sampled densely and every sample's distance to the input mesh is found from the
-// quad the sample lies over (internal/mesh_distance.h), or with CGAL's AABB tree over the whole
-// mesh. The surfaces interpolate the grid points, so the deviation lives between them.
-//
-// Patches, and the rows of samples of a patch, are measured in parallel (oneTBB); each patch's sums
-// are then formed sample by sample in lattice order and the patches' in patch order, so that the
-// result does not depend on the number of threads.
-// The distance is one-sided (surface to mesh), as in the paper's colour maps: every part of the
-// mesh is covered by the patch fitted to it, so the other direction adds little for interpolants.
+/// \file deviation.h
+/// \ingroup PkgQmpBspline
+/// How far fitted B-spline surfaces are from the quad mesh they were fitted to: the measure behind
+/// Figs. 13 and 14 of Gunpinar et al., Feature-aware partitions from motorcycle graph (CAD
+/// 2014, section 5), whose point is that partitions whose boundaries follow the feature curves fit
+/// better, because a smooth bicubic patch cannot follow a sharp crease inside it.
+///
+/// Each surface is sampled densely and every sample's distance to the input mesh is found from the
+/// quad the sample lies over (internal/mesh_distance.h), or with CGAL's AABB tree over the whole
+/// mesh. The surfaces interpolate the grid points, so the deviation lives between them.
+///
+/// Patches, and the rows of samples of a patch, are measured in parallel (oneTBB); each patch's sums
+/// are then formed sample by sample in lattice order and the patches' in patch order, so that the
+/// result does not depend on the number of threads.
+/// The distance is one-sided (surface to mesh), as in the paper's colour maps: every part of the
+/// mesh is covered by the patch fitted to it, so the other direction adds little for interpolants.
 #ifndef QMP_BSPLINE_DEVIATION_H
 #define QMP_BSPLINE_DEVIATION_H
 
@@ -158,7 +160,7 @@ Deviation_report measure_deviation(const FaceGraph& g, const std::vector<PatchSu
   using CGAL::parameters::get_parameter;
   const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
                                     get_const_property_map(CGAL::vertex_point, g));
-  const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), 8);
+  const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), defaults::samples_per_quad);
   const bool keep = choose_parameter(get_parameter(np, qmp::internal_np::keep_samples), false);
   const bool exact = choose_parameter(get_parameter(np, qmp::internal_np::exact_deviation), false);
   if (k < 1) throw std::invalid_argument("qmp::bspline::measure_deviation: samples_per_quad must be at least 1");

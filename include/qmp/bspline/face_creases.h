@@ -1,8 +1,10 @@
-// Creases inside the faces of a watertight model: a bicubic B-spline is only C0 along the
-// isoparametric line of a knot of multiplicity three (the junction knots of fit_watertight.h), so
-// its normal may jump there although no patch boundary runs there. This measure samples every
-// such line (every interior knot of multiplicity two or more, along u and along v) and compares
-// the normals of its two sides, evaluated as one-sided limits. Eigen only.
+/// \file face_creases.h
+/// \ingroup PkgQmpBspline
+/// Creases inside the faces of a watertight model: a bicubic B-spline is only C0 along the
+/// isoparametric line of a knot of multiplicity three (the junction knots of fit_watertight.h), so
+/// its normal may jump there although no patch boundary runs there. This measure samples every
+/// such line (every interior knot of multiplicity two or more, along u and along v) and compares
+/// the normals of its two sides, evaluated as one-sided limits. Eigen only.
 #ifndef QMP_BSPLINE_FACE_CREASES_H
 #define QMP_BSPLINE_FACE_CREASES_H
 

@@ -1,13 +1,15 @@
-// One uniform bicubic B-spline surface per patch of a structured partition, as in section 5
-// ("B-spline Surface Fitting") of Gunpinar et al., Feature-aware partitions from motorcycle
-// graph (CAD 2014).
-//
-// The quads of a field-aligned quad mesh have nearly equal edge lengths, so the paper gives the
-// grid points of a patch uniform parameters (point (i, j) at (u, v) = (i, j)) and interpolates them
-// (see Uniform_bicubic_surface.h). Interpolation rather than least squares: every patch, however
-// thin, gets a surface through its own grid, so the surfaces of neighbouring patches meet at the
-// shared grid points; strips one quad wide, frequent in motorcycle graphs, are fitted like any
-// other patch.
+/// \file fit_patches.h
+/// \ingroup PkgQmpBspline
+/// One uniform bicubic B-spline surface per patch of a structured partition, as in section 5
+/// ("B-spline Surface Fitting") of Gunpinar et al., Feature-aware partitions from motorcycle
+/// graph (CAD 2014).
+///
+/// The quads of a field-aligned quad mesh have nearly equal edge lengths, so the paper gives the
+/// grid points of a patch uniform parameters (point (i, j) at (u, v) = (i, j)) and interpolates them
+/// (see Uniform_bicubic_surface.h). Interpolation rather than least squares: every patch, however
+/// thin, gets a surface through its own grid, so the surfaces of neighbouring patches meet at the
+/// shared grid points; strips one quad wide, frequent in motorcycle graphs, are fitted like any
+/// other patch.
 #ifndef QMP_BSPLINE_FIT_PATCHES_H
 #define QMP_BSPLINE_FIT_PATCHES_H
 

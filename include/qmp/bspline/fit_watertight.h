@@ -1,86 +1,88 @@
-// Watertight fitting: one bicubic B-spline surface per patch such that neighbouring surfaces share
-// their boundary curves exactly, T-junctions included, interpolating every mesh vertex, with
-// tangent-plane continuity at the boundary vertices of smooth boundaries; and the measure of the
-// gaps and normal jumps across boundaries. Beyond section 5 of Gunpinar et al., Feature-aware
-// partitions from motorcycle graph (CAD 2014), which fits each patch alone (fit_patches.h): those
-// surfaces meet only at the grid points (doc/bspline.md has the derivation and the figures).
-//
-// Construction.
-//  1. The layout (qmp/partition_layout.h): boundary chains between junctions (patch corners).
-//  2. One tangent per chain end: a central difference where the chain continues straight through
-//     the junction (the other edge of a regular vertex, valence 4 inside or 3 on the border, is a
-//     boundary edge too), so that the chains of one patch side meet with C1 continuity; a one-sided
-//     difference otherwise. At a junction inside the mesh where only smooth chains meet, all its
-//     chain tangents are projected into one plane (normal to the straight line's tangents, else the
-//     vertex normal), so that every patch there has the same tangent plane.
-//  3. One curve per chain: the complete cubic spline through its vertices with those end tangents
-//     (Bspline_surface.h).
-//  4. Per patch, the knots along u are the grid parameters with triple knots at the junctions of
-//     its bottom and top sides, along v those of its left and right sides. Rows of the grid are
-//     interpolated along u (two-stage tensor-product interpolation, as the paper's): the bottom and
-//     top rows with the sides' own conditions (breaks at their junctions, the chain tangents), so
-//     that they are the chain curves; inner rows with cross-boundary tangents of the left and right
-//     sides as end conditions. Then the columns of those control points along v, with the left and
-//     right sides' conditions for the first and last columns (so that they are the chain curves)
-//     and, for inner columns, the control points of the interpolated cross-boundary tangents of
-//     the bottom and top sides. Result: S(i, j) = P(i, j) at every grid point, the boundary over
-//     each chain is that chain's curve (the same data and the same linear solve on both sides, so
-//     the same curve up to rounding), and the cross-boundary derivative at every side grid vertex
-//     is the prescribed one.
-//  5. Cross-boundary tangents: a one-sided difference of the grid, projected, on smooth chains,
-//     into the plane normal to n - (n.t)t (n the mesh's vertex normal, t the chain's tangent):
-//     both patches then have the tangent plane of that normal at every boundary vertex (G1 at the
-//     vertices exactly, between them approximately, measured by `measure_continuity()`). On
-//     feature chains and the border nothing is projected: a feature stays sharp.
-//  6. No folds (issue 12). The surface's normal S_u x S_v along a side is that of the side's
-//     tangent and the interpolated cross tangent; where a mesh quad is sheared (its cross edge
-//     nearly along the side, 175 degrees between the grid edges on part_qf) or degenerate, the
-//     one-sided difference of step 5 is nearly parallel to the side or tiny, and the interpolant
-//     between two vertices turns over: a 150-180 degree normal jump within one boundary edge,
-//     while the jump at the vertices is zero. So every cross tangent is limited (`limit_shear()`):
-//     at least 30 degrees from the side (its curve's tangent there, which a turned end tangent may
-//     bend away from the chord: limited against the chord, a tangent could end up on the wrong side
-//     of the curve, a 180-degree jump at the vertex itself), on the patch's side of it (oriented by the prescribed
-//     plane, else by the normal of the patch's quads at the vertex), and a component across the
-//     side of at least a quarter of the side's mean grid spacing; in the prescribed plane it stays
-//     there, so G1 at the vertices is kept, and a tangent that satisfies this is left alone. The
-//     same fold comes from a patch corner whose corner quad is reflex or flat (a T-junction on a
-//     valence 3 vertex): its two side tangents, the chains' one-sided differences, then turn the
-//     wrong way. At such a junction the chain end tangents are turned about the normal so that
-//     every corner there turns by 30 to 150 degrees (one common shift of the corner angles between
-//     the tangents that stay: feature and border chains; a patch whose side runs through a
-//     T-junction may bend there by up to 15 degrees), unless a tangent would turn by over 90
-//     degrees (its curve would hook within its end edge). A corner already inverted (its turn over
-//     180 degrees where the turns around the junction add up to more than one turn) is counted as
-//     the negative turn it is, so that the bounds turn it back; and between two fixed ends (a
-//     feature curve through the junction) the corners turn in the plane of their own corner quads,
-//     not in the junction's mean plane, which lies between the two sides of the feature and left
-//     such corners inverted. Where even that would turn a tangent by over 90 degrees, the corners
-//     may get thinner (down to 5 degrees). The chain curves are built after that, so both patches
-//     of a chain still share its curve.
-//  7. No folds within a cell of a side (`unfold_sides()`). The normal along a side depends only on
-//     the chain's curve (S_u, for a bottom side) and on the cross derivative there (S_v, the spline
-//     through the side's cross tangents, with the adjacent chains' tangents at its ends): no inner
-//     control point enters it. Where the corner quad is flat (its angle at the side's second vertex
-//     near 180 degrees: 13, 179, 25, 144 on spool_qf), the side's first edge runs a few degrees
-//     from the adjacent side, S_v stays near that side over the edge, and the curve's component
-//     across it, at least 30 degrees' worth at both ends (step 6), must average the chord's few
-//     degrees: it changes sign inside the edge, and the surface folds there. Such a cell gets five
-//     knots, and five across in the cell next to the side (the surface does not change; the change
-//     below then stays in a strip a sixth of a quad wide, and so does the deviation), and the poles of the cross row
-//     that belong to the basis functions living in that cell alone are set by least squares so that S_v follows the
-//     curve: the interpolation, in the frame that turns with the curve, of its values at the cell's two vertices. Those
-//     basis functions vanish at the grid parameters, and the side rows and the columns next to the other sides are not
-//     touched: the grid points, the chain curves, the cross tangents at every vertex (G1 there) and the adjacent sides'
-//     cross derivatives stay. Left: folds at a junction itself (a corner whose chains leave in nearly the same
-//     direction, or between feature chains a few degrees apart) and at the mesh's own inverted quads, which any
-//     interpolant folds over (recorded in benchmark/README.md).
-//
-// Each step is a function of its own, in the header named after it (qmp/bspline/internal/):
-// watertight_frame.h (step 1, the per-vertex data and the model's topology), chain_tangents.h
-// (step 2), corner_frames.h (step 6 at the corners), chain_curves.h (step 3 and the tangent
-// planes of step 5), patch_surfaces.h (steps 4 and 5, with the shear limit of step 6) and
-// unfold_sides.h (step 7); `fit_watertight()` runs them in order.
+/// \file fit_watertight.h
+/// \ingroup PkgQmpBspline
+/// Watertight fitting: one bicubic B-spline surface per patch such that neighbouring surfaces share
+/// their boundary curves exactly, T-junctions included, interpolating every mesh vertex, with
+/// tangent-plane continuity at the boundary vertices of smooth boundaries; and the measure of the
+/// gaps and normal jumps across boundaries. Beyond section 5 of Gunpinar et al., Feature-aware
+/// partitions from motorcycle graph (CAD 2014), which fits each patch alone (fit_patches.h): those
+/// surfaces meet only at the grid points (doc/bspline.md has the derivation and the figures).
+///
+/// Construction.
+///  1. The layout (qmp/partition_layout.h): boundary chains between junctions (patch corners).
+///  2. One tangent per chain end: a central difference where the chain continues straight through
+///     the junction (the other edge of a regular vertex, valence 4 inside or 3 on the border, is a
+///     boundary edge too), so that the chains of one patch side meet with C1 continuity; a one-sided
+///     difference otherwise. At a junction inside the mesh where only smooth chains meet, all its
+///     chain tangents are projected into one plane (normal to the straight line's tangents, else the
+///     vertex normal), so that every patch there has the same tangent plane.
+///  3. One curve per chain: the complete cubic spline through its vertices with those end tangents
+///     (Bspline_surface.h).
+///  4. Per patch, the knots along u are the grid parameters with triple knots at the junctions of
+///     its bottom and top sides, along v those of its left and right sides. Rows of the grid are
+///     interpolated along u (two-stage tensor-product interpolation, as the paper's): the bottom and
+///     top rows with the sides' own conditions (breaks at their junctions, the chain tangents), so
+///     that they are the chain curves; inner rows with cross-boundary tangents of the left and right
+///     sides as end conditions. Then the columns of those control points along v, with the left and
+///     right sides' conditions for the first and last columns (so that they are the chain curves)
+///     and, for inner columns, the control points of the interpolated cross-boundary tangents of
+///     the bottom and top sides. Result: S(i, j) = P(i, j) at every grid point, the boundary over
+///     each chain is that chain's curve (the same data and the same linear solve on both sides, so
+///     the same curve up to rounding), and the cross-boundary derivative at every side grid vertex
+///     is the prescribed one.
+///  5. Cross-boundary tangents: a one-sided difference of the grid, projected, on smooth chains,
+///     into the plane normal to n - (n.t)t (n the mesh's vertex normal, t the chain's tangent):
+///     both patches then have the tangent plane of that normal at every boundary vertex (G1 at the
+///     vertices exactly, between them approximately, measured by `measure_continuity()`). On
+///     feature chains and the border nothing is projected: a feature stays sharp.
+///  6. No folds (issue 12). The surface's normal S_u x S_v along a side is that of the side's
+///     tangent and the interpolated cross tangent; where a mesh quad is sheared (its cross edge
+///     nearly along the side, 175 degrees between the grid edges on part_qf) or degenerate, the
+///     one-sided difference of step 5 is nearly parallel to the side or tiny, and the interpolant
+///     between two vertices turns over: a 150-180 degree normal jump within one boundary edge,
+///     while the jump at the vertices is zero. So every cross tangent is limited (`limit_shear()`):
+///     at least 30 degrees from the side (its curve's tangent there, which a turned end tangent may
+///     bend away from the chord: limited against the chord, a tangent could end up on the wrong side
+///     of the curve, a 180-degree jump at the vertex itself), on the patch's side of it (oriented by the prescribed
+///     plane, else by the normal of the patch's quads at the vertex), and a component across the
+///     side of at least a quarter of the side's mean grid spacing; in the prescribed plane it stays
+///     there, so G1 at the vertices is kept, and a tangent that satisfies this is left alone. The
+///     same fold comes from a patch corner whose corner quad is reflex or flat (a T-junction on a
+///     valence 3 vertex): its two side tangents, the chains' one-sided differences, then turn the
+///     wrong way. At such a junction the chain end tangents are turned about the normal so that
+///     every corner there turns by 30 to 150 degrees (one common shift of the corner angles between
+///     the tangents that stay: feature and border chains; a patch whose side runs through a
+///     T-junction may bend there by up to 15 degrees), unless a tangent would turn by over 90
+///     degrees (its curve would hook within its end edge). A corner already inverted (its turn over
+///     180 degrees where the turns around the junction add up to more than one turn) is counted as
+///     the negative turn it is, so that the bounds turn it back; and between two fixed ends (a
+///     feature curve through the junction) the corners turn in the plane of their own corner quads,
+///     not in the junction's mean plane, which lies between the two sides of the feature and left
+///     such corners inverted. Where even that would turn a tangent by over 90 degrees, the corners
+///     may get thinner (down to 5 degrees). The chain curves are built after that, so both patches
+///     of a chain still share its curve.
+///  7. No folds within a cell of a side (`unfold_sides()`). The normal along a side depends only on
+///     the chain's curve (S_u, for a bottom side) and on the cross derivative there (S_v, the spline
+///     through the side's cross tangents, with the adjacent chains' tangents at its ends): no inner
+///     control point enters it. Where the corner quad is flat (its angle at the side's second vertex
+///     near 180 degrees: 13, 179, 25, 144 on spool_qf), the side's first edge runs a few degrees
+///     from the adjacent side, S_v stays near that side over the edge, and the curve's component
+///     across it, at least 30 degrees' worth at both ends (step 6), must average the chord's few
+///     degrees: it changes sign inside the edge, and the surface folds there. Such a cell gets five
+///     knots, and five across in the cell next to the side (the surface does not change; the change
+///     below then stays in a strip a sixth of a quad wide, and so does the deviation), and the poles of the cross row
+///     that belong to the basis functions living in that cell alone are set by least squares so that S_v follows the
+///     curve: the interpolation, in the frame that turns with the curve, of its values at the cell's two vertices.
+///     Those basis functions vanish at the grid parameters, and the side rows and the columns next to the other sides
+///     are not touched: the grid points, the chain curves, the cross tangents at every vertex (G1 there) and the
+///     adjacent sides' cross derivatives stay. Left: folds at a junction itself (a corner whose chains leave in nearly
+///     the same direction, or between feature chains a few degrees apart) and at the mesh's own inverted quads, which
+///     any interpolant folds over (recorded in benchmark/README.md).
+///
+/// Each step is a function of its own, in the header named after it (qmp/bspline/internal/):
+/// watertight_frame.h (step 1, the per-vertex data and the model's topology), chain_tangents.h
+/// (step 2), corner_frames.h (step 6 at the corners), chain_curves.h (step 3 and the tangent
+/// planes of step 5), patch_surfaces.h (steps 4 and 5, with the shear limit of step 6) and
+/// unfold_sides.h (step 7); `fit_watertight()` runs them in order.
 #ifndef QMP_BSPLINE_FIT_WATERTIGHT_H
 #define QMP_BSPLINE_FIT_WATERTIGHT_H
 
@@ -125,7 +127,8 @@ Watertight_model fit_watertight(const FaceGraph& g, FacePatchMap face_patch,
   using GT = boost::graph_traits<FaceGraph>;
   const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
                                     get_const_property_map(CGAL::vertex_point, g));
-  const double feature_angle = choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), 0.4);
+  const double feature_angle =
+      choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), defaults::feature_angle);
   const auto vim = CGAL::get_initialized_vertex_index_map(g);
 
   // 1. The layout, the per-vertex data and the model's topology.
@@ -163,7 +166,8 @@ Watertight_model model_topology(const FaceGraph& g, FacePatchMap face_patch,
   using CGAL::parameters::get_parameter;
   const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
                                     get_const_property_map(CGAL::vertex_point, g));
-  const double feature_angle = choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), 0.4);
+  const double feature_angle =
+      choose_parameter(get_parameter(np, qmp::internal_np::feature_angle), defaults::feature_angle);
   internal::Watertight_frame frame;
   return internal::model_topology(g, compute_partition_layout(g, face_patch), vpm, feature_angle, frame);
 }

@@ -1,20 +1,26 @@
-// Named parameters of the B-spline fitting module.
-//
-// qmp's pack type `qmp::Named_parameters` (qmp/parameters.h) has a closed set of member functions,
-// and the partitioning library must not know about this optional module; so the module's tags are
-// declared here, in `qmp::internal_np` like qmp's own, and their free functions, in
-// `qmp::bspline::parameters`, start a `qmp::Named_parameters` pack that CGAL's (and qmp's)
-// parameters can follow:
-//
-//   qmp::bspline::parameters::samples_per_quad(8).vertex_point_map(vpm)
-//
-// and, since a free function cannot be a member of an existing pack, each also takes a pack to
-// extend as a second argument:
-//
-//   samples_per_quad(8, keep_samples(true))
-//
-// A function of the module also accepts any CGAL pack without these parameters (they then take
-// their defaults).
+/// \defgroup PkgQmpBspline B-spline fitting and CAD export
+/// The separate fitting module (`qmp::bspline`): surfaces fitted on a partition, their deviation
+/// and continuity measures, the layouts by tolerance, and the STEP/IGES export.
+
+/// \file parameters.h
+/// \ingroup PkgQmpBspline
+/// Named parameters of the B-spline fitting module.
+///
+/// qmp's pack type `qmp::Named_parameters` (qmp/parameters.h) has a closed set of member functions,
+/// and the partitioning library must not know about this optional module; so the module's tags are
+/// declared here, in `qmp::internal_np` like qmp's own, and their free functions, in
+/// `qmp::bspline::parameters`, start a `qmp::Named_parameters` pack that CGAL's (and qmp's)
+/// parameters can follow:
+///
+///   qmp::bspline::parameters::samples_per_quad(8).vertex_point_map(vpm)
+///
+/// and, since a free function cannot be a member of an existing pack, each also takes a pack to
+/// extend as a second argument:
+///
+///   samples_per_quad(8, keep_samples(true))
+///
+/// A function of the module also accepts any CGAL pack without these parameters (they then take
+/// their defaults).
 #ifndef QMP_BSPLINE_PARAMETERS_H
 #define QMP_BSPLINE_PARAMETERS_H
 
@@ -32,6 +38,14 @@ enum absolute_tolerance_t { absolute_tolerance };
 }  // namespace internal_np
 
 namespace bspline {
+
+/// The defaults of the module's named parameters, each written here once (the tool and the Python
+/// package read them from here too).
+namespace defaults {
+inline constexpr int samples_per_quad = 8;                   ///< deviation samples per quad, per side
+inline constexpr double feature_angle = qmp::defaults::rho;  ///< the partition's feature threshold
+}  // namespace defaults
+
 namespace parameters {
 
 using qmp::parameters::default_values;

@@ -1,28 +1,30 @@
-// Export of fitted surfaces to STEP and IGES, for CAD tools, through OpenCASCADE.
-//
-// An optional, compiled component (CMake target `qmp::bspline_occt`, built when OpenCASCADE is
-// found; it defines `QMP_WITH_OCCT` for its users). This header does not include OpenCASCADE:
-// OpenCASCADE is a private dependency of the component's shared library, so that neither the
-// users' code nor qmp's CMake package need its headers or its CMake configuration.
-//
-// Two inputs. The surfaces of `fit_patches()` (the paper's, each fitted alone): each becomes one
-// face, bounded by the surface's natural bounds, of a compound; faces
-// come in the order of `surfaces`. OpenCASCADE's `Geom_BSplineSurface` and the STEP/IGES entities
-// are written in the usual clamped form: the uniform, unclamped surface of
-// `Uniform_bicubic_surface` (knots -3 .. m+3) is restricted to its domain [0, m] x [0, n] by knot
-// insertion (`Geom_BSplineSurface::Segment`), which changes the representation, not the surface:
-// the exported surface has knots 0 (multiplicity 4), 1, ..., m-1, m (multiplicity 4), the same
-// (m+3) x (n+3) control-point count and the same parameters, so S(u, v) is the same point in
-// qmp and in the CAD tool (test/test_bspline.cpp reads the files back and checks it).
-// Coordinates are written unscaled, in millimetres (the mesh's units are unknown).
-//
-// The watertight model of `fit_watertight()`: what a CAD user imports, one B-rep whose faces share
-// their edges (see `write_STEP(file, model)` below). Faces are the patches' surfaces, with the
-// patch boundary as outer wire and a pcurve per edge (a straight line in the face's (u, v):
-// the chains lie on iso-parameter lines). The edge's 3D curve is the chain curve, and the face's
-// surface along that line is the same curve (same knots, control points equal up to rounding), so
-// the edge tolerance stays at OpenCASCADE's confusion tolerance (1e-7) or 1e-10 of the model's
-// size if larger; no sewing, no ShapeFix: nothing is approximate that needs repairing.
+/// \file step_export.h
+/// \ingroup PkgQmpBspline
+/// Export of fitted surfaces to STEP and IGES, for CAD tools, through OpenCASCADE.
+///
+/// An optional, compiled component (CMake target `qmp::bspline_occt`, built when OpenCASCADE is
+/// found; it defines `QMP_WITH_OCCT` for its users). This header does not include OpenCASCADE:
+/// OpenCASCADE is a private dependency of the component's shared library, so that neither the
+/// users' code nor qmp's CMake package need its headers or its CMake configuration.
+///
+/// Two inputs. The surfaces of `fit_patches()` (the paper's, each fitted alone): each becomes one
+/// face, bounded by the surface's natural bounds, of a compound; faces
+/// come in the order of `surfaces`. OpenCASCADE's `Geom_BSplineSurface` and the STEP/IGES entities
+/// are written in the usual clamped form: the uniform, unclamped surface of
+/// `Uniform_bicubic_surface` (knots -3 .. m+3) is restricted to its domain [0, m] x [0, n] by knot
+/// insertion (`Geom_BSplineSurface::Segment`), which changes the representation, not the surface:
+/// the exported surface has knots 0 (multiplicity 4), 1, ..., m-1, m (multiplicity 4), the same
+/// (m+3) x (n+3) control-point count and the same parameters, so S(u, v) is the same point in
+/// qmp and in the CAD tool (test/test_bspline.cpp reads the files back and checks it).
+/// Coordinates are written unscaled, in millimetres (the mesh's units are unknown).
+///
+/// The watertight model of `fit_watertight()`: what a CAD user imports, one B-rep whose faces share
+/// their edges (see `write_STEP(file, model)` below). Faces are the patches' surfaces, with the
+/// patch boundary as outer wire and a pcurve per edge (a straight line in the face's (u, v):
+/// the chains lie on iso-parameter lines). The edge's 3D curve is the chain curve, and the face's
+/// surface along that line is the same curve (same knots, control points equal up to rounding), so
+/// the edge tolerance stays at OpenCASCADE's confusion tolerance (1e-7) or 1e-10 of the model's
+/// size if larger; no sewing, no ShapeFix: nothing is approximate that needs repairing.
 #ifndef QMP_BSPLINE_STEP_EXPORT_H
 #define QMP_BSPLINE_STEP_EXPORT_H
 

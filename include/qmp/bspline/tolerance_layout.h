@@ -1,23 +1,25 @@
-// Layouts by tolerance: after the paper's stages, paths are removed while every fitted surface
-// stays within a deviation the user asks for, so that the layout has as few patches as the search
-// finds (the paper's future work: a cost that includes the fitting error, sections 3.4 and 6).
-//
-// The search is flat path removal (qmp/remove_flat_paths.h) with another judge: every path is
-// tried once, by decreasing F(W) (flattest first); the smoothness criterion (no kink above P on
-// the merged patch's sides; default P = 25 degrees) and the grid test apply as there, so the joins
-// are not made less smooth and every result is a structured partition; G_W and eta do not decide.
-// A removal is kept when the surface fitted to each patch it creates, alone (fit_patches.h, the
-// interpolation of the patch grid), is within the tolerance at every sample (k x k per quad, as
-// `measure_deviation()` samples). Only the patches a removal changes are fitted
-// (internal/Patch_fit_judge.h).
-//
-// The surfaces exported are the watertight ones (fit_watertight.h), which differ from the
-// per-patch fits near the boundaries (shared curves, shared tangent planes). So the result is
-// checked with them: the watertight model of the layout is fitted and measured as `qmp fit` does;
-// where a surface exceeds the tolerance, its faces are frozen (no removal may change the patch that
-// holds them; if they were frozen already, the faces of its neighbours, whose chains and junctions
-// shape its surface) and the search runs again from the paper's layout. With every face frozen the
-// layout is the paper's: when its own fit is within the tolerance, so is the result.
+/// \file tolerance_layout.h
+/// \ingroup PkgQmpBspline
+/// Layouts by tolerance: after the paper's stages, paths are removed while every fitted surface
+/// stays within a deviation the user asks for, so that the layout has as few patches as the search
+/// finds (the paper's future work: a cost that includes the fitting error, sections 3.4 and 6).
+///
+/// The search is flat path removal (qmp/remove_flat_paths.h) with another judge: every path is
+/// tried once, by decreasing F(W) (flattest first); the smoothness criterion (no kink above P on
+/// the merged patch's sides; default P = 25 degrees) and the grid test apply as there, so the joins
+/// are not made less smooth and every result is a structured partition; G_W and eta do not decide.
+/// A removal is kept when the surface fitted to each patch it creates, alone (fit_patches.h, the
+/// interpolation of the patch grid), is within the tolerance at every sample (k x k per quad, as
+/// `measure_deviation()` samples). Only the patches a removal changes are fitted
+/// (internal/Patch_fit_judge.h).
+///
+/// The surfaces exported are the watertight ones (fit_watertight.h), which differ from the
+/// per-patch fits near the boundaries (shared curves, shared tangent planes). So the result is
+/// checked with them: the watertight model of the layout is fitted and measured as `qmp fit` does;
+/// where a surface exceeds the tolerance, its faces are frozen (no removal may change the patch that
+/// holds them; if they were frozen already, the faces of its neighbours, whose chains and junctions
+/// shape its surface) and the search runs again from the paper's layout. With every face frozen the
+/// layout is the paper's: when its own fit is within the tolerance, so is the result.
 #ifndef QMP_BSPLINE_TOLERANCE_LAYOUT_H
 #define QMP_BSPLINE_TOLERANCE_LAYOUT_H
 
@@ -120,7 +122,7 @@ Tolerance_layout reduce_to_tolerance(const FaceGraph& g, Motorcycle_graph<FaceGr
   using Face = typename boost::graph_traits<FaceGraph>::face_descriptor;
   const auto vpm = choose_parameter(get_parameter(np, CGAL::internal_np::vertex_point),
                                     get_const_property_map(CGAL::vertex_point, g));
-  const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), 8);
+  const int k = choose_parameter(get_parameter(np, qmp::internal_np::samples_per_quad), defaults::samples_per_quad);
   const bool exact = choose_parameter(get_parameter(np, qmp::internal_np::exact_deviation), false);
   if (k < 1) throw std::invalid_argument("qmp::bspline::reduce_to_tolerance: samples_per_quad must be at least 1");
   const auto fim = CGAL::get_initialized_face_index_map(g);
