@@ -61,27 +61,11 @@ class Motorcycle_graph {
   using edge_descriptor = typename Graph_traits::edge_descriptor;
   using face_descriptor = typename Graph_traits::face_descriptor;
   using Point_3 = typename GeomTraits::Point_3;
-  /// What `point()` returns: a const reference to the point in the mesh when the vertex point map
-  /// gives references (as `CGAL::Surface_mesh`'s does), else the point by value.
+  /// What `point()` returns: a reference into the mesh if the point map gives them, else a value.
   using Point_reference = typename internal::Partition_state<FaceGraph, VertexPointMap, GeomTraits>::Point_reference;
 
-  /// A feature curve: its vertices (for type 2 the extraordinary end first; a closed curve repeats
-  /// its first vertex at the end) and its type.
-  struct Feature_curve {
-    std::vector<vertex_descriptor> vertices;
-    Feature_curve_type type;
-  };
-
-  /// A path: a straight chain of mesh edges, from its seed vertex to its end vertex.
-  struct Path {
-    std::vector<vertex_descriptor> vertices;
-    Path_kind kind;
-    Path_end end_reason;
-    vertex_descriptor seed() const { return vertices.front(); }
-    // a path is a range of vertices, as `check_structured_partition()` reads it
-    typename std::vector<vertex_descriptor>::const_iterator begin() const { return vertices.begin(); }
-    typename std::vector<vertex_descriptor>::const_iterator end() const { return vertices.end(); }
-  };
+  using Feature_curve = Vertex_feature_curve<vertex_descriptor>;  ///< a feature curve by its vertices
+  using Path = Vertex_path<vertex_descriptor>;                    ///< a path by its vertices
 
   /// Validates `g` (see `validate_quad_mesh()`) and copies its connectivity. `g` must outlive this
   /// object and stay unchanged, points included: they are read from `g` when needed, not copied.
@@ -178,35 +162,20 @@ class Motorcycle_graph {
   /// \throws std::invalid_argument if `smooth_angle` is outside [0, pi] (a value in degrees, likely).
   template <typename NamedParameters = parameters::Default_named_parameters>
   Removal_statistics remove_flat_paths(const NamedParameters& np = parameters::default_values()) {
-    const internal::Removal_parameters options = internal::Removal_parameters::from(np);
-    s_.last_removal = s_.with_flipper(options.cost, [&](auto& flipper) {
-      using Flipper = std::decay_t<decltype(flipper)>;
-      return internal::Flat_path_remover<typename Flipper::Speed, Seed_order>(s_.topology, s_.tracing, flipper)
-          .run(options, s_.vertex_points(), s_.traits);
-    });
-    return s_.last_removal;
+    return run_removal(internal::Removal_parameters::from(np), internal::Removal_judge());
   }
 
-  /// Flat path removal judged by `accept` instead of G_W and eta: every path is tried once (by
-  /// decreasing F(W); cut paths and feature-curve parts never), the smoothness criterion and the
-  /// grid test apply as in `remove_flat_paths()`, and `accept(const Motorcycle_graph&)` is called
-  /// on each removal that passes them, with this graph holding it (`patch_labels()` gives its
-  /// patches): `true` keeps it, `false` undoes it. The tolerance layout
-  /// (qmp/bspline/tolerance_layout.h) judges by the deviation of the fitted surfaces. Named
-  /// parameters as for `remove_flat_paths()` (`eta` is not read).
+  /// Flat path removal judged by `accept(const Motorcycle_graph&)` instead of G_W and eta: every path
+  /// is tried once (by decreasing F(W); cut paths and feature-curve parts never), and each removal
+  /// that passes the smoothness criterion and the grid test is kept if `accept` (called with this
+  /// graph holding it) returns `true`; as qmp/bspline/tolerance_layout.h judges by the deviation.
+  /// Named parameters as for `remove_flat_paths()` (`eta` is not read).
   template <typename Accept, typename NamedParameters = parameters::Default_named_parameters>
   Removal_statistics remove_paths_if(const Accept& accept, const NamedParameters& np = parameters::default_values()) {
-    const internal::Removal_parameters options = internal::Removal_parameters::from(np);
-    const internal::Removal_judge judge{[&] {
-      s_.patches.invalidate();  // the labels of the applied removal
-      return static_cast<bool>(accept(static_cast<const Motorcycle_graph&>(*this)));
-    }};
-    s_.last_removal = s_.with_flipper(options.cost, [&](auto& flipper) {
-      using Flipper = std::decay_t<decltype(flipper)>;
-      return internal::Flat_path_remover<typename Flipper::Speed, Seed_order>(s_.topology, s_.tracing, flipper)
-          .run(options, s_.vertex_points(), s_.traits, judge);
-    });
-    return s_.last_removal;
+    return run_removal(internal::Removal_parameters::from(np), internal::Removal_judge{[&] {
+                         s_.patches.invalidate();  // the labels of the applied removal
+                         return static_cast<bool>(accept(static_cast<const Motorcycle_graph&>(*this)));
+                       }});
   }
 
   /// Removes every path (and forgets the placed seeds), to trace again, with another speed.
@@ -333,8 +302,7 @@ class Motorcycle_graph {
     return internal::check_with_paths(s_.topology, s_.patches.labels(s_.topology, s_.tracing), s_.tracing);
   }
 
-  /// What the last `flip_paths()` and `remove_flat_paths()` did (zero if they did not run since
-  /// the last `clear_paths()`).
+  /// What the last `flip_paths()` and `remove_flat_paths()` did (zero if not run since `clear_paths()`).
   const Flip_statistics& last_flip_statistics() const { return s_.last_flip; }
   const Removal_statistics& last_removal_statistics() const { return s_.last_removal; }
 
@@ -404,6 +372,16 @@ class Motorcycle_graph {
 
  private:
   using Seed_order = typename internal::Partition_state<FaceGraph, VertexPointMap, GeomTraits>::Seed_order;
+
+  // Flat path removal, by G_W and eta (`judge` empty) or by `judge`.
+  Removal_statistics run_removal(const internal::Removal_parameters& options, const internal::Removal_judge& judge) {
+    s_.last_removal = s_.with_flipper(options.cost, [&](auto& flipper) {
+      using Flipper = std::decay_t<decltype(flipper)>;
+      return internal::Flat_path_remover<typename Flipper::Speed, Seed_order>(s_.topology, s_.tracing, flipper)
+          .run(options, s_.vertex_points(), s_.traits, judge);
+    });
+    return s_.last_removal;
+  }
 
   template <typename NamedParameters>
   static const FaceGraph& validated(const FaceGraph& g, const NamedParameters& np) {

@@ -223,6 +223,26 @@ struct Indexed_feature_curve {
   Feature_curve_type type = Feature_curve_type::type3;
 };
 
+/// A path by its vertices (`Motorcycle_graph::Path`): a straight chain of mesh edges, from its seed
+/// vertex to its end vertex; a range of vertices, as `check_structured_partition()` reads it.
+template <typename Vertex>
+struct Vertex_path {
+  std::vector<Vertex> vertices;
+  Path_kind kind;
+  Path_end end_reason;
+  Vertex seed() const { return vertices.front(); }
+  typename std::vector<Vertex>::const_iterator begin() const { return vertices.begin(); }
+  typename std::vector<Vertex>::const_iterator end() const { return vertices.end(); }
+};
+
+/// A feature curve by its vertices (`Motorcycle_graph::Feature_curve`), in the order of
+/// `Indexed_feature_curve`.
+template <typename Vertex>
+struct Vertex_feature_curve {
+  std::vector<Vertex> vertices;
+  Feature_curve_type type;
+};
+
 /// Speed policy of the motorcycle graph: every edge takes one unit of exact integer time.
 /// A speed policy provides `Time` (an ordered arithmetic type) and `Time travel_time(int h) const`,
 /// the time to cross halfedge `h` of the engine's numbering, >= 0.
