@@ -212,7 +212,7 @@ class Corner_frames {
     // fixed ones, the gaps keep their sum and are brought into their bounds by one shift.
     std::vector<char> fixed(ends.size(), 0);
     for (std::size_t i = 0; i < ends.size(); ++i) fixed[i] = !free_end(ends[i]);
-    if (!closed) fixed.front() = fixed.back() = 1;
+    if (!closed && !fixed.empty()) fixed.front() = fixed.back() = 1;  // (never empty: GCC 12 cannot tell)
     std::size_t start = 0;
     while (start < ends.size() && !fixed[start]) ++start;
     if (start == ends.size()) start = 0;  // all free: keep the first end's direction
