@@ -6,8 +6,9 @@
 ///
 /// The search is flat path removal (qmp/remove_flat_paths.h) with another judge: every path is
 /// tried once, by decreasing F(W) (flattest first); the smoothness criterion (no kink above P on
-/// the merged patch's sides; default P = 25 degrees) and the grid test apply as there, so the joins
-/// are not made less smooth and every result is a structured partition; G_W and eta do not decide.
+/// the merged patch's sides; default P = 25 degrees) and the grid test apply as there, so every
+/// result is a structured partition; G_W and eta do not decide. The normal jumps of the fitted
+/// joins are not checked yet: they can grow (doc/bspline.md, "Layouts by tolerance").
 /// A removal is kept when the surface fitted to each patch it creates, alone (fit_patches.h, the
 /// interpolation of the patch grid), is within the tolerance at every sample (k x k per quad, as
 /// `measure_deviation()` samples). Only the patches a removal changes are fitted
