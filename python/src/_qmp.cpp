@@ -597,6 +597,15 @@ py::object export_model(const Fitted_model& f, WriteModel write_model, WriteSurf
 
 PYBIND11_MODULE(_qmp, m) {
   m.doc() = "The compiled core of qmp; use the package qmp, which checks its arguments.";
+  // The library's defaults (qmp::defaults), against which a test checks the keyword defaults that
+  // the package writes in its signatures (where help() shows them).
+  m.attr("partition_defaults") =
+      py::dict(py::arg("alpha") = qmp::defaults::alpha, py::arg("epsilon") = qmp::defaults::epsilon,
+               py::arg("rho") = qmp::defaults::rho, py::arg("min_speed") = qmp::defaults::min_speed,
+               py::arg("feature_length") = qmp::defaults::feature_length,
+               py::arg("tagging_distance") = qmp::defaults::tagging_distance, py::arg("tagging") = qmp::defaults::tagging,
+               py::arg("eta") = qmp::defaults::eta, py::arg("smoothness") = qmp::defaults::smoothness,
+               py::arg("smooth_angle") = qmp::defaults::smooth_angle);
 
   // Errors: the Python classes are made in python/qmp/errors.py and registered here.
   static py::object invalid_mesh_error, mesh_file_error, partition_error;
@@ -738,6 +747,9 @@ PYBIND11_MODULE(_qmp, m) {
 
 #ifdef QMP_WITH_BSPLINE
   m.attr("has_fitting") = true;
+  m.attr("fit_defaults") = py::dict(py::arg("feature_angle") = qmp::bspline::defaults::feature_angle,
+                                    py::arg("samples_per_quad") = qmp::bspline::defaults::samples_per_quad,
+                                    py::arg("samples_per_edge") = qmp::bspline::defaults::samples_per_edge);
   py::class_<Fitted_model, std::shared_ptr<Fitted_model>>(m, "Model")
       .def_readonly("partition", &Fitted_model::partition)
       .def_readonly("watertight", &Fitted_model::watertight)

@@ -1,5 +1,6 @@
 """qmp.fit, its figures against the tool's, and the STEP/IGES export."""
 
+import inspect
 import json
 import subprocess
 
@@ -69,3 +70,10 @@ def test_fit_view(bracket_file):
     page = qmp.view(m)
     assert page.startswith("<!DOCTYPE html>") and '"fit"' in page
     assert m._repr_html_().startswith("<iframe")
+
+
+def test_keyword_defaults_are_the_library_defaults():
+    # The signature writes them for help(); qmp::bspline::defaults holds them for the library and the tool.
+    signature = inspect.signature(qmp.fit).parameters
+    for name, value in qmp._qmp.fit_defaults.items():
+        assert signature[name].default == pytest.approx(value, rel=1e-15), name

@@ -254,3 +254,10 @@ def test_stage_by_stage_is_partition_s(bracket_file):
     g.trace(speed_control=False)
     g.cut_non_disk_regions()
     assert g.partition().face_patch.tolist() == qmp.partition(bracket_file, method="mcg").face_patch.tolist()
+
+
+def test_keyword_defaults_are_the_library_defaults():
+    # The signature writes them for help(); qmp::defaults holds them for the library and the tool.
+    signature = inspect.signature(qmp.partition).parameters
+    for name, value in qmp._qmp.partition_defaults.items():
+        assert signature[name].default == pytest.approx(value, rel=1e-15), name

@@ -202,7 +202,7 @@ struct Continuity_report {
 /// samples per boundary edge. `bbox_diagonal` only scales `max_gap_relative`.
 template <typename SurfaceOf>
 Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf surface_of, double bbox_diagonal,
-                                     int samples_per_edge = 8) {
+                                     int samples_per_edge = defaults::samples_per_edge) {
   if (samples_per_edge < 1)
     throw std::invalid_argument("qmp::bspline::measure_continuity: samples_per_edge must be at least 1");
   struct Occurrence {
@@ -293,7 +293,7 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
 
 /// The continuity of the watertight model's own surfaces.
 inline Continuity_report measure_continuity(const Watertight_model& model, double bbox_diagonal,
-                                            int samples_per_edge = 8) {
+                                            int samples_per_edge = defaults::samples_per_edge) {
   return measure_continuity(
       model, [&model](std::size_t p) -> const Bspline_surface& { return model.patches[p].surface; }, bbox_diagonal,
       samples_per_edge);

@@ -44,6 +44,7 @@ namespace bspline {
 namespace defaults {
 inline constexpr int samples_per_quad = 8;                   ///< deviation samples per quad, per side
 inline constexpr double feature_angle = qmp::defaults::rho;  ///< the partition's feature threshold
+inline constexpr int samples_per_edge = 8;                   ///< continuity samples per boundary edge
 }  // namespace defaults
 
 namespace parameters {
