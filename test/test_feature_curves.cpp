@@ -431,3 +431,44 @@ TEST(ResolutionIndependence, SharedMeshesKeepTheirLayoutWhenRefined) {
         << f << ": " << coarse.patches << " patches, refined " << refined.patches;
   }
 }
+
+TEST(ResolutionIndependence, TheRefinementChangesOnlyTheDihedralAngles) {
+  if (shared_meshes().empty()) GTEST_SKIP() << "../shared/meshes is not there";
+  // What makes sc, pf and fc differ on the refinements of the shared meshes (the test above) is
+  // theta: the children of a quad that is not planar tilt apart, so the halves of a coarse edge get
+  // other dihedral angles than the edge. Everything else is kept: the motorcycle graph, which does
+  // not look at theta, is the same on all of them, and speed control, given the coarse edges'
+  // speeds on their halves, gives the same layout too.
+  for (const char* f : {"paper/fandisk.off", "paper/drillhole.off", "paper/rockerarm.obj", "paper/botijo.obj",
+                        "cad/anchor_qf.obj", "cad/bolt.obj", "cad/casting.obj", "cad/cubespikes.obj", "cad/joint.obj",
+                        "cad/part_qf.obj", "cad/rotor_qf.obj", "cad/spool_qf.obj"}) {
+    Mesh m;
+    qmp::IO::read_quad_mesh((shared_meshes() / f).string(), m);
+    std::vector<std::size_t> parent;
+    const Mesh fine = midpoint_refinement(m, parent);
+    const auto mcg = qmp::parameters::method(qmp::Method::mcg);
+    EXPECT_TRUE(same_layout(partition_layout_of(m, mcg), partition_layout_of(fine, mcg), parent)) << f << ", mcg";
+
+    // The speeds of the paper's speed control on the coarse mesh, each coarse edge's on its halves
+    // (midpoint_refinement adds the midpoints after the corners, in edge order).
+    qmp::Motorcycle_graph<Mesh> coarse_graph(m);
+    const std::vector<double>& theta = coarse_graph.dihedral_angles();
+    auto coarse_speed = m.add_property_map<Mesh::Edge_index, double>("e:speed", 1.0).first;
+    Mesh refined = fine;
+    auto fine_speed = refined.add_property_map<Mesh::Edge_index, double>("e:speed", 1.0).first;
+    for (auto e : edges(m)) {
+      const double speed = std::max(theta[e.idx()], qmp::defaults::min_speed);
+      coarse_speed[e] = speed;
+      const auto middle = Mesh::Vertex_index(static_cast<Mesh::size_type>(num_vertices(m) + e.idx()));
+      for (auto end : {source(halfedge(e, m), m), target(halfedge(e, m), m)}) {
+        const auto half = halfedge(Mesh::Vertex_index(end.idx()), middle, refined);
+        ASSERT_TRUE(half.second) << f << ": edge " << e.idx() << " is not split at its midpoint";
+        fine_speed[edge(half.first, refined)] = speed;
+      }
+    }
+    const auto sc_coarse = qmp::parameters::method(qmp::Method::sc).speed_map(coarse_speed);
+    const auto sc_fine = qmp::parameters::method(qmp::Method::sc).speed_map(fine_speed);
+    EXPECT_TRUE(same_layout(partition_layout_of(m, sc_coarse), partition_layout_of(refined, sc_fine), parent))
+        << f << ", sc with the coarse speeds";
+  }
+}
