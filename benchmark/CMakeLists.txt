@@ -13,6 +13,10 @@ set_source_files_properties(options.cpp PROPERTIES COMPILE_DEFINITIONS QMP_SOURC
 if(TARGET qmp::bspline)
   target_link_libraries(qmp_bench PRIVATE qmp::bspline)
   target_compile_definitions(qmp_bench PRIVATE QMP_WITH_BSPLINE)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12's false positive on std::vector's copy assignment, as for the tool (src/tool/CMakeLists.txt)
+    set_source_files_properties(run_case.cpp PROPERTIES COMPILE_OPTIONS -Wno-nonnull)
+  endif()
 endif()
 
 # The viewer's pages (--html-dir), when the tool and its viewer are built (src/tool).

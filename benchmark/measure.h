@@ -10,6 +10,10 @@ namespace qmp_bench {
 /// Milliseconds of a steady clock.
 double now_ms();
 
+/// Milliseconds of CPU time of the process (user + system, all its threads): what a time
+/// measured on a loaded machine is compared by.
+double cpu_ms();
+
 /// A field of /proc/self/status in MB (VmRSS, VmHWM), or -1.
 double status_mb(const char* field);
 

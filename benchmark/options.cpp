@@ -40,11 +40,18 @@ options:
                       stage of it: mcg, sc, pf, fc), and DIR/index.html, which links them with their
                       numbers; with --from-json, only the index of the merged results (the pages of
                       the runs, e.g. of the shards, written with the same DIR)
-  --sweep             also run fc over a grid of its feature-curve and removal parameters (feature
+  --sweep [fc]        also run fc over a grid of its feature-curve and removal parameters (feature
                       length 0.025 to 0.4 of the diagonal with and without tagging, the paper's tau
                       8 and 15 edges, removal without smoothness or with P = 15 and 45 degrees) and
                       report per mesh and setting: patches, T-junctions, coverage, the chain bound
                       and the fitted deviation; with --format csv, the CSV holds these rows
+  --sweep tolerance[=LIST]  also run the layout by tolerance (qmp fit --tolerance T) for each T of
+                      the comma-separated LIST (default %s), each written as qmp's
+                      --tolerance: a fraction of the bounding-box diagonal (0.002), a percentage of
+                      it (0.2%%) or a length in the mesh's units (0.05units); report per mesh and T:
+                      patches, max deviation of the watertight fit, within T, rounds, time, and the
+                      default layout's patches and max deviation; with --format csv, the CSV holds
+                      these rows. Both sweeps: --sweep fc --sweep tolerance (not with --format csv)
   --no-fit            skip the B-spline fitting deviation (it is measured when the fitting module is built)
   --fit-samples K     samples per quad along u and v for the deviation (default 8)
   --alpha A, --epsilon E  path cost F = -C + A D (defaults 0.4, 1.0)
@@ -72,6 +79,48 @@ void parse_shard(const std::string& option, const std::string& v, Options& o) {
   o.shards = static_cast<std::size_t>(qmp_common::parse_integer(option, v.substr(slash + 1), 1, 1000000));
   o.shard = static_cast<std::size_t>(
       qmp_common::parse_integer(option, v.substr(0, slash), 0, static_cast<long>(o.shards) - 1));
+}
+
+// "--sweep tolerance=LIST": the tolerances of LIST, each as qmp's --tolerance reads it.
+std::vector<Tolerance_setting> parse_tolerance_list(const std::string& list) {
+  const std::string option = "--sweep tolerance";
+  if (list.empty()) throw std::invalid_argument(option + "= needs at least one tolerance (e.g. tolerance=0.2%,1%)");
+  if (list.front() == ',' || list.back() == ',' || list.find(",,") != std::string::npos)
+    throw std::invalid_argument(option + ": an empty tolerance in '" + list + "'");
+  std::vector<Tolerance_setting> r;
+  for (const std::string& t : split(list)) {
+    const Tolerance_setting s{t, qmp_common::parse_tolerance(option, t)};
+    for (const Tolerance_setting& e : r)
+      if (e.value.value == s.value.value && e.value.absolute == s.value.absolute)
+        throw std::invalid_argument(option + ": '" + t + "' is the tolerance '" + e.label + "' again");
+    r.push_back(s);
+  }
+  return r;
+}
+
+// --sweep [KEY[=VALUES]]: the argument after --sweep is its key when it is one (fc, tolerance) or
+// reads KEY=VALUES; otherwise --sweep alone is the grid of fc and that argument is a suite.
+void parse_sweep(int argc, char** argv, int& i, Options& o) {
+  const std::string next = i + 1 < argc ? argv[i + 1] : "";
+  const std::size_t equals = next.find('=');
+  const std::string key = next.substr(0, equals);
+  if (key != "fc" && key != "tolerance" && (equals == std::string::npos || next[0] == '-')) {
+    o.sweep = true;
+    return;
+  }
+  ++i;
+  if (key == "fc") {
+    if (equals != std::string::npos)
+      throw std::invalid_argument("--sweep fc takes no values (its grid is fixed, see --help), not '" + next + "'");
+    o.sweep = true;
+  } else if (key == "tolerance") {
+    if (!o.tolerance_sweep.empty())
+      throw std::invalid_argument("--sweep tolerance is given twice: give one list of tolerances");
+    o.tolerance_sweep =
+        parse_tolerance_list(equals == std::string::npos ? default_sweep_tolerances() : next.substr(equals + 1));
+  } else {
+    throw std::invalid_argument("unknown sweep '" + key + "' in '--sweep " + next + "' (available: fc, tolerance)");
+  }
 }
 
 bool is_mesh_file(const fs::path& p) {
@@ -214,6 +263,8 @@ const std::vector<Fc_setting>& sweep_settings() {
   return settings;
 }
 
+const char* default_sweep_tolerances() { return "0.1%,0.2%,0.5%,1%,2%"; }
+
 const std::vector<std::string>& method_names() {
   static const std::vector<std::string> names{"mcg", "sc", "pf", "fc"};
   return names;
@@ -248,7 +299,7 @@ std::vector<std::string> stage_keys(const std::string& name) {
   return keys;
 }
 
-void print_usage(std::FILE* out) { std::fprintf(out, usage, method_list().c_str()); }
+void print_usage(std::FILE* out) { std::fprintf(out, usage, method_list().c_str(), default_sweep_tolerances()); }
 
 Options parse_options(int argc, char** argv) {
   Options o;
@@ -257,7 +308,7 @@ Options parse_options(int argc, char** argv) {
     const std::string a = argv[i];
     if (parse_option(argc, argv, i, o)) continue;
     if (a == "--sweep") {
-      o.sweep = true;
+      parse_sweep(argc, argv, i, o);
     } else if (a == "--no-fit") {
       o.fit = false;
     } else if (a == "--no-fork") {
@@ -272,6 +323,19 @@ Options parse_options(int argc, char** argv) {
     } else {
       o.suites.push_back(a);
     }
+  }
+  if (!o.tolerance_sweep.empty()) {
+#ifndef QMP_WITH_BSPLINE
+    throw std::invalid_argument(
+        "--sweep tolerance judges layouts by their fitted surfaces, and this qmp_bench is built without the "
+        "B-spline module (QMP_BUILD_BSPLINE=ON)");
+#endif
+    if (!o.fit)
+      throw std::invalid_argument("--sweep tolerance judges layouts by their fitted surfaces: not with --no-fit");
+    if (o.sweep && o.format == "csv")
+      throw std::invalid_argument(
+          "--format csv holds the rows of one sweep: give --sweep fc and --sweep tolerance in two runs, or use "
+          "--format md or json");
   }
   if (o.jobs > 1 && !o.fork) throw std::invalid_argument("--jobs needs the child processes (not --no-fork)");
   if (o.suites.empty()) default_suite(o);

@@ -4,6 +4,8 @@
 
 #include <qmp/partition_types.h>
 
+#include <parse_number.h>
+
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -28,6 +30,15 @@ struct Fc_setting {
 /// criterion or with another angle P. The library's defaults are the setting labelled "default".
 const std::vector<Fc_setting>& sweep_settings();
 
+/// One tolerance of `--sweep tolerance`, as written (`0.2%`, `0.002`, `0.05units`) and as read.
+struct Tolerance_setting {
+  std::string label;
+  qmp_common::Tolerance_value value;
+};
+
+/// The tolerances of `--sweep tolerance` given without a list: 0.1 % to 2 % of the diagonal.
+const char* default_sweep_tolerances();
+
 struct Options {
   std::vector<std::string> suites;
   std::vector<std::string> methods{"mcg", "sc", "pf", "fc"};
@@ -48,7 +59,8 @@ struct Options {
   std::string refined_dir;
   std::string html_dir;                ///< one viewer page per mesh and an index page (index.html) in this folder
   std::vector<std::string> from_json;  ///< render (and merge) previous --format json outputs instead of running
-  bool sweep = false;                  ///< also run fc over `sweep_settings()`
+  bool sweep = false;                  ///< also run fc over `sweep_settings()` (`--sweep` or `--sweep fc`)
+  std::vector<Tolerance_setting> tolerance_sweep;  ///< `--sweep tolerance=...`: the tolerance layouts
   std::string command_line;
 };
 

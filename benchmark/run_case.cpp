@@ -23,6 +23,7 @@
 #include <qmp/bspline/face_creases.h>
 #include <qmp/bspline/fit_patches.h>
 #include <qmp/bspline/fit_watertight.h>
+#include <qmp/bspline/tolerance_layout.h>
 #include <boost/property_map/function_property_map.hpp>
 #endif
 
@@ -494,6 +495,90 @@ Json run_sweep(const Mesh& mesh, const Options& o, const Progress& progress) {
   return rows;
 }
 
+#ifdef QMP_WITH_BSPLINE
+// --sweep tolerance: the default layout (the paper's method as `qmp fit` runs it: fc with flat path
+// removal) and the max deviation of its watertight fit, then the layout by tolerance
+// (`reduce_to_tolerance()`, as `qmp fit --tolerance T`) for each T, each from the paper's layout.
+// "ms" of a row is the tolerance stage (its searches, watertight fits and measures); the default's
+// "fit_ms" is its watertight fit and measure, "partition_ms" the paper's stages both start with;
+// "cpu_ms", "fit_cpu_ms" and "partition_cpu_ms" the same in CPU time (of all threads).
+Json run_tolerance_sweep(const Mesh& mesh, const Options& o, const Progress& progress) {
+  namespace bp = qmp::bspline::parameters;
+  qmp_common::Partition_settings settings;
+  settings.method = qmp::Method::fc;
+  settings.alpha = o.cost.alpha;
+  settings.epsilon = o.cost.epsilon;
+  settings.rho = o.rho;
+  settings.remove_flat = true;
+  const auto np = qmp_common::named_parameters(settings);
+  Graph mg(mesh);
+  Json out;
+  try {
+    progress("tolerance sweep: default layout");
+    double t0 = now_ms(), c0 = cpu_ms();
+    qmp::run_partition_stages(mg, np);
+    const double partition_ms = now_ms() - t0, partition_cpu_ms = cpu_ms() - c0;
+    std::vector<int> labels;
+    const std::size_t patches = mg.patch_labels(labels);
+    const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
+        [&labels](Mesh::Face_index f) { return labels[static_cast<std::size_t>(f)]; });
+    t0 = now_ms();
+    c0 = cpu_ms();
+    const qmp::bspline::Watertight_model model = qmp::bspline::fit_watertight(mesh, face_patch);
+    const qmp::bspline::Deviation_report d = qmp::bspline::measure_deviation(
+        mesh, model.patches, bp::samples_per_quad(o.fit_samples).face_patch_map(face_patch));
+    out["default"] = {{"patches", patches},
+                      {"max_deviation", d.max},
+                      {"max_deviation_relative", d.max_relative},
+                      {"bbox_diagonal", d.bbox_diagonal},
+                      {"partition_ms", partition_ms},
+                      {"fit_ms", now_ms() - t0},
+                      {"partition_cpu_ms", partition_cpu_ms},
+                      {"fit_cpu_ms", cpu_ms() - c0}};
+  } catch (const std::exception& e) {
+    out["default"] = {{"error", e.what()}};
+    return out;
+  }
+  Json rows = Json::array();
+  for (std::size_t k = 0; k < o.tolerance_sweep.size(); ++k) {
+    const Tolerance_setting& s = o.tolerance_sweep[k];
+    Json row = {{"tolerance", s.label}};
+    try {
+      progress("tolerance sweep: " + s.label);
+      if (k > 0) qmp::run_partition_stages(mg, np);  // back to the paper's layout
+      const double t0 = now_ms(), c0 = cpu_ms();
+      const qmp::bspline::Tolerance_layout t =
+          s.value.absolute
+              ? qmp::bspline::reduce_to_tolerance(
+                    mesh, mg, bp::samples_per_quad(o.fit_samples, bp::absolute_tolerance(s.value.value, np)))
+              : qmp::bspline::reduce_to_tolerance(
+                    mesh, mg, bp::samples_per_quad(o.fit_samples, bp::tolerance(s.value.value, np)));
+      row["ms"] = now_ms() - t0;
+      row["cpu_ms"] = cpu_ms() - c0;
+      const qmp::Partition_check check = mg.check();
+      row["tolerance_absolute"] = t.tolerance;
+      row["tolerance_relative"] = t.bbox_diagonal > 0 ? t.tolerance / t.bbox_diagonal : 0.0;
+      row["patches_before"] = t.patches_before;
+      row["patches"] = t.patches;
+      row["removed"] = t.removed;
+      row["max_deviation"] = t.deviation.max;
+      row["max_deviation_relative"] = t.deviation.max_relative;
+      row["within_tolerance"] = t.within_tolerance;
+      row["rounds"] = t.rounds;
+      row["frozen_faces"] = t.frozen_faces;
+      row["refused_by_deviation"] = t.refused_deviation;
+      row["valid"] = check.valid;
+      if (!check.valid) row["check_message"] = check.message;
+    } catch (const std::exception& e) {
+      row["error"] = e.what();
+    }
+    rows.push_back(std::move(row));
+  }
+  out["rows"] = std::move(rows);
+  return out;
+}
+#endif
+
 // --html-dir: the viewer's page of the case, every method run a stage of it; the page's file name
 // (in the folder) goes to "html", or why it could not be written to "html_error".
 void write_view_page(const Case& c, const Mesh& mesh, const Case_runs& cr, const Options& o, Json& j,
@@ -579,6 +664,9 @@ Json run_case(const Case& c, const Options& o, const Progress& progress) {
   fit_methods(mesh, cr, o, methods, progress);
   j["methods"] = methods;
   if (o.sweep) j["sweep"] = run_sweep(mesh, o, progress);
+#ifdef QMP_WITH_BSPLINE
+  if (!o.tolerance_sweep.empty()) j["tolerance_sweep"] = run_tolerance_sweep(mesh, o, progress);
+#endif
   j["paper"] = paper_values(j);
   j["pipeline_peak_rss_mb"] = pipeline_peak;
   j["peak_rss_mb"] = std::max(peak_before_pipeline, peak_rss.peak());  // reading and fitting included

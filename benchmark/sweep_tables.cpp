@@ -1,4 +1,4 @@
-// The tables of --sweep (sweep_tables.h).
+// The tables of --sweep and --sweep tolerance (sweep_tables.h).
 #include "sweep_tables.h"
 
 #include "table_format.h"
@@ -38,6 +38,20 @@ double median_of(std::vector<double> v) {
 // The reference of the sweep's patch budget: the paper's reading with tau 15, the default of
 // earlier versions.
 const char* const sweep_reference = "tau 15";
+
+// A fraction of the diagonal as a percentage: "0.434 %".
+std::string percent(const Json& v) {
+  if (!v.is_number()) return dash;
+  return fmt(v.get<double>() * 100, 3) + " %";
+}
+
+// The CPU time of the tolerance layout against the default's: both from the paper's stages, then
+// the tolerance stage or the default's watertight fit and measure.
+Json time_vs_default(const Json& row, const Json& def) {
+  const Json &partition = at(def, {"partition_cpu_ms"}), &fit = at(def, {"fit_cpu_ms"}), &stage = at(row, {"cpu_ms"});
+  if (!partition.is_number() || !fit.is_number() || !stage.is_number()) return nullptr;
+  return ratio(Json(partition.get<double>() + stage.get<double>()), Json(partition.get<double>() + fit.get<double>()));
+}
 
 }  // namespace
 
@@ -178,6 +192,109 @@ void write_sweep_csv(std::ostream& out, const std::vector<Json>& meshes) {
     if (m.contains("methods"))
       for (auto& [name, r] : m["methods"].items()) line("method " + name, r);
     for (const Json& r : m["sweep"]) line(r["setting"], r);
+  }
+}
+
+bool has_tolerance_sweep(const std::vector<Json>& meshes) {
+  return std::any_of(meshes.begin(), meshes.end(), [](const Json& m) { return m.contains("tolerance_sweep"); });
+}
+
+void md_tolerance_sweep(std::ostream& out, const std::vector<Json>& meshes) {
+  std::vector<std::string> labels;  // the tolerances, in the order of the runs
+  for (const Json& m : meshes)
+    if (m.contains("tolerance_sweep"))
+      for (const Json& r : at(m["tolerance_sweep"], {"rows"}))
+        if (std::find(labels.begin(), labels.end(), r["tolerance"].get<std::string>()) == labels.end())
+          labels.push_back(r["tolerance"]);
+  out << "\n### Layouts by tolerance (--sweep tolerance)\n\n"
+         "Per mesh: the default layout (the paper's method, as `qmp fit`), its patches and the max deviation of its "
+         "watertight fit / bounding-box diagonal; per tolerance T, the patches of the layout by tolerance (`qmp fit "
+         "--tolerance T`); \"beyond\": its max deviation exceeds T (T is below what the paper's layout reaches, "
+         "and the tool refuses).\n\n"
+         "| mesh | default: patches (max deviation) |";
+  for (const std::string& l : labels) out << " T = " << escape_md(l) << " |";
+  out << "\n|---|---:|";
+  for (std::size_t i = 0; i < labels.size(); ++i) out << "---:|";
+  out << "\n";
+  for (const Json& m : meshes) {
+    if (!m.contains("tolerance_sweep")) continue;
+    const Json& sweep = m["tolerance_sweep"];
+    const Json& def = at(sweep, {"default"});
+    out << "| " << escape_md(m["mesh"]) << " | ";
+    if (def.contains("error")) {
+      out << "error: " << escape_md(def["error"]) << " |\n";
+      continue;
+    }
+    out << fmt(def["patches"]) << " (" << percent(def["max_deviation_relative"]) << ") |";
+    for (const std::string& l : labels) {
+      const Json* row = nullptr;
+      for (const Json& r : at(sweep, {"rows"}))
+        if (r["tolerance"] == l) row = &r;
+      if (!row || row->contains("error"))
+        out << " " << (row ? "error" : dash) << " |";
+      else
+        out << " " << fmt((*row)["patches"]) << ((*row)["within_tolerance"].get<bool>() ? "" : " beyond") << " |";
+    }
+    out << "\n";
+  }
+  out << "\nPer mesh and tolerance: patches of the paper's layout -> the result, the paths removed (last round), "
+         "the max deviation of the result's watertight fit / diagonal, rounds = searches run (each checked by a "
+         "watertight fit), ms = the tolerance stage (wall clock), time / default = CPU time of (paper's stages + "
+         "tolerance stage) / (paper's stages + the default's watertight fit and measure).\n\n"
+         "| mesh | T | T / diagonal | patches | removed | max deviation | within T | rounds | valid | ms | time / "
+         "default |\n"
+         "|---|---|---:|---:|---:|---:|---|---:|---|---:|---:|\n";
+  for (const Json& m : meshes) {
+    if (!m.contains("tolerance_sweep")) continue;
+    const Json& def = at(m["tolerance_sweep"], {"default"});
+    bool first = true;
+    for (const Json& r : at(m["tolerance_sweep"], {"rows"})) {
+      out << "| " << (first ? escape_md(m["mesh"]) : "") << " | " << escape_md(r["tolerance"]) << " | ";
+      first = false;
+      if (r.contains("error")) {
+        out << "error: " << escape_md(r["error"]) << " |||||||||\n";
+        continue;
+      }
+      out << percent(r["tolerance_relative"]) << " | " << fmt(r["patches_before"]) << " -> " << fmt(r["patches"])
+          << " | " << fmt(r["removed"]) << " | " << percent(r["max_deviation_relative"]) << " | "
+          << fmt(r["within_tolerance"]) << " | " << fmt(r["rounds"]) << " | " << fmt(r["valid"]) << " | " << ms(r["ms"])
+          << " | " << fmt(time_vs_default(r, def), 3) << " |\n";
+    }
+  }
+}
+
+void write_tolerance_sweep_csv(std::ostream& out, const std::vector<Json>& meshes) {
+  out << "mesh,row,tolerance,tolerance_relative,tolerance_absolute,patches,patches_default,removed,"
+         "max_deviation_relative,default_max_deviation_relative,within_tolerance,rounds,valid,ms,cpu_ms,time_vs_"
+         "default,"
+         "error\n";
+  for (const Json& m : meshes) {
+    if (!m.contains("tolerance_sweep")) continue;
+    const Json& def = at(m["tolerance_sweep"], {"default"});
+    auto line = [&](const char* kind, const Json& r) {
+      auto get = [&](const char* k) { return r.contains(k) ? r[k] : Json(); };
+      const std::vector<Json> fields = {m["mesh"],
+                                        kind,
+                                        get("tolerance"),
+                                        get("tolerance_relative"),
+                                        get("tolerance_absolute"),
+                                        get("patches"),
+                                        at(def, {"patches"}),
+                                        get("removed"),
+                                        get("max_deviation_relative"),
+                                        at(def, {"max_deviation_relative"}),
+                                        get("within_tolerance"),
+                                        get("rounds"),
+                                        get("valid"),
+                                        &r == &def ? at(def, {"fit_ms"}) : get("ms"),
+                                        &r == &def ? at(def, {"fit_cpu_ms"}) : get("cpu_ms"),
+                                        &r == &def ? Json() : time_vs_default(r, def),
+                                        get("error")};
+      for (std::size_t i = 0; i < fields.size(); ++i) out << (i ? "," : "") << csv_field(fields[i]);
+      out << "\n";
+    };
+    line("default", def);
+    for (const Json& r : at(m["tolerance_sweep"], {"rows"})) line("tolerance", r);
   }
 }
 

@@ -329,6 +329,7 @@ void write_md(std::ostream& out, const std::vector<Json>& meshes, const Options&
   md_stages(out, meshes, o);
   md_fit(out, meshes, o);
   if (has_sweep(meshes)) md_sweep(out, meshes);
+  if (has_tolerance_sweep(meshes)) md_tolerance_sweep(out, meshes);
 }
 
 }  // namespace
@@ -391,7 +392,13 @@ void write_output(std::ostream& out, const Json& doc, Options o) {
     if (std::find(method_names().begin(), method_names().end(), m) == method_names().end())
       throw std::runtime_error("unknown method '" + m + "'");
   const std::vector<Json> meshes(doc.at("meshes").begin(), doc.at("meshes").end());
-  if (o.format == "csv" && has_sweep(meshes))
+  if (o.format == "csv" && has_sweep(meshes) && has_tolerance_sweep(meshes))
+    throw std::runtime_error(
+        "--format csv holds the rows of one sweep, and these results have both --sweep fc and --sweep tolerance: "
+        "use --format md or json");
+  if (o.format == "csv" && has_tolerance_sweep(meshes))
+    write_tolerance_sweep_csv(out, meshes);
+  else if (o.format == "csv" && has_sweep(meshes))
     write_sweep_csv(out, meshes);
   else if (o.format == "csv")
     write_csv(out, meshes, o);

@@ -11,7 +11,8 @@ add_executable(qmp_tests ${QMP_TEST_SOURCES})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 warns of a null argument to memmove inside std::vector's copy assignment, inlined at -O2
   # (a known false positive of its flow analysis, not code of ours).
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_cad_watertight.cpp PROPERTIES COMPILE_OPTIONS -Wno-nonnull)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_cad_watertight.cpp ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-nonnull)
 endif()
 find_package(Threads REQUIRED)  # the reentrancy test
 target_link_libraries(qmp_tests PRIVATE qmp::qmp GTest::gtest GTest::gtest_main Threads::Threads)
