@@ -209,8 +209,8 @@ void md_tolerance_sweep(std::ostream& out, const std::vector<Json>& meshes) {
   out << "\n### Layouts by tolerance (--sweep tolerance)\n\n"
          "Per mesh: the default layout (the paper's method, as `qmp fit`), its patches and the max deviation of its "
          "watertight fit / bounding-box diagonal; per tolerance T, the patches of the layout by tolerance (`qmp fit "
-         "--tolerance T`); \"beyond\": its max deviation exceeds T (T is below what the paper's layout reaches, "
-         "and the tool refuses).\n\n"
+         "--tolerance T`); \"below\": T is below the max deviation of the paper's layout, which the result then is, "
+         "beyond T (the tool refuses).\n\n"
          "| mesh | default: patches (max deviation) |";
   for (const std::string& l : labels) out << " T = " << escape_md(l) << " |";
   out << "\n|---|---:|";
@@ -233,7 +233,7 @@ void md_tolerance_sweep(std::ostream& out, const std::vector<Json>& meshes) {
       if (!row || row->contains("error"))
         out << " " << (row ? "error" : dash) << " |";
       else
-        out << " " << fmt((*row)["patches"]) << ((*row)["within_tolerance"].get<bool>() ? "" : " beyond") << " |";
+        out << " " << ((*row)["within_tolerance"].get<bool>() ? fmt((*row)["patches"]) : "below") << " |";
     }
     out << "\n";
   }

@@ -273,7 +273,7 @@ TEST(Bench, SweepToleranceGivesTheLayoutPerTolerance) {
   EXPECT_EQ(lines[0].rfind("mesh,row,tolerance,tolerance_relative,", 0), 0u) << lines[0];
   EXPECT_EQ(lines[1].rfind("\"builtin:torus\",\"default\",,", 0), 0u) << lines[1];
   EXPECT_EQ(lines[2].rfind("\"builtin:torus\",\"tolerance\",\"0.1%\",0.001,", 0), 0u) << lines[2];
-  // the Markdown: a column per tolerance, "beyond" where the default's own deviation exceeds T
+  // the Markdown: a column per tolerance, "below" where T is below the default's own deviation
   const Command_run md = run_bench("--from-json " + (d / "tolerance.json").string());
   ASSERT_EQ(md.status, 0) << md.err;
   EXPECT_NE(md.out.find("| mesh | default: patches (max deviation) | T = 0.1% | T = 0.005 | T = 0.2units |"),
@@ -281,8 +281,8 @@ TEST(Bench, SweepToleranceGivesTheLayoutPerTolerance) {
       << md.out;
   std::ostringstream torus;
   torus << "| builtin:torus | " << def["patches"].get<int>() << " (" << std::setprecision(3)
-        << 100 * def["max_deviation_relative"].get<double>() << " %) | " << rows[0]["patches"].get<int>()
-        << " beyond |";
+        << 100 * def["max_deviation_relative"].get<double>() << " %) | below | " << rows[1]["patches"].get<int>()
+        << " |";
   EXPECT_NE(md.out.find(torus.str()), std::string::npos) << torus.str() << "\n" << md.out;
 }
 
