@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -91,7 +92,8 @@ std::vector<Tolerance_setting> parse_tolerance_list(const std::string& list) {
   for (const std::string& t : split(list)) {
     const Tolerance_setting s{t, qmp_common::parse_tolerance(option, t)};
     for (const Tolerance_setting& e : r)
-      if (e.value.value == s.value.value && e.value.absolute == s.value.absolute)
+      if (e.value.absolute == s.value.absolute &&
+          std::abs(e.value.value - s.value.value) <= 1e-12 * std::max(e.value.value, s.value.value))  // 0.7% = 0.007
         throw std::invalid_argument(option + ": '" + t + "' is the tolerance '" + e.label + "' again");
     r.push_back(s);
   }

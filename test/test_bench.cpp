@@ -187,7 +187,7 @@ TEST(Bench, SweepToleranceRefusesBadValues) {
       {"--sweep tolerance=100%", "below 100"},
       {"--sweep tolerance=", "needs at least one tolerance"},
       {"--sweep tolerance=0.1%,,1%", "an empty tolerance in '0.1%,,1%'"},
-      {"--sweep tolerance=0.2%,0.002", "'0.002' is the tolerance '0.2%' again"},
+      {"--sweep tolerance=0.7%,0.007", "'0.007' is the tolerance '0.7%' again"},  // 0.7 / 100 != 0.007
       {"--sweep tolerance=1% --sweep tolerance=2%", "given twice"},
       {"--sweep tolerence=1%", "unknown sweep 'tolerence'"},
       {"--sweep fc=1", "--sweep fc takes no values"},
