@@ -15,7 +15,9 @@
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
 #include <StepBasic_Product.hxx>
+#include <StepData_Protocol.hxx>
 #include <StepData_StepModel.hxx>
+#include <StepData_StepWriter.hxx>
 #include <StepRepr_RepresentationItem.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
@@ -29,8 +31,10 @@
 #include <XSControl_TransferWriter.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 
 namespace qmp {
@@ -111,6 +115,64 @@ void occt_call(const std::string& what, F f) {
   }
 }
 
+// A file written through a large buffer that flushes (`std::endl`, `std::flush`) do not empty:
+// OpenCASCADE's IGES writer ends each of its 80-column lines with `std::endl`, which on a
+// `std::ofstream` is one system call per line (most of the IGES time at 1M quads).
+class Unflushed_file : public std::streambuf {
+ public:
+  explicit Unflushed_file(const std::string& file) : out_(file, std::ios::binary | std::ios::trunc), buffer_(1 << 20) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  bool is_open() const { return out_.is_open(); }
+  /// Writes what is buffered and closes the file; false if anything failed since it was opened.
+  bool close() {
+    const bool drained = drain();
+    out_.close();
+    return drained && !out_.fail();
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return out_ ? 0 : -1; }
+
+ private:
+  bool drain() {
+    out_.write(pbase(), pptr() - pbase());
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return static_cast<bool>(out_);
+  }
+  std::ofstream out_;
+  std::vector<char> buffer_;
+};
+
+// Opens `file`, lets `print` write to it and closes it.
+template <typename Print>
+void write_file(const std::string& file, Print print) {
+  Unflushed_file buffer(file);
+  if (!buffer.is_open()) throw std::runtime_error("cannot write " + file);
+  std::ostream out(&buffer);
+  const bool printed = out && print(out);
+  if (!buffer.close() || !printed) throw std::runtime_error("cannot write " + file);
+}
+
+// Writes the translated model as `STEPControl_Writer::Write` does, without the work session's
+// `SendAll`: that first builds the graph of the model's entities and a copy map of all of them,
+// for file splitting and modifiers that this export does not use.
+void write_STEP_model(const std::string& file, STEPControl_Writer& writer) {
+  const Handle(StepData_Protocol) protocol = Handle(StepData_Protocol)::DownCast(writer.WS()->Protocol());
+  if (protocol.IsNull()) throw std::runtime_error("cannot write " + file + ": OpenCASCADE has no STEP protocol");
+  StepData_StepWriter step(writer.Model());
+  step.SendModel(protocol);
+  write_file(file, [&](std::ostream& out) { return step.Print(out); });
+}
+
 // The model's name: `name`, else the stem of `file`, else a generic one (a STEP product needs one).
 std::string model_name(const std::string& file, const std::string& name) {
   if (!name.empty()) return name;
@@ -128,7 +190,8 @@ void write_named_STEP(const std::string& file, const TopoDS_Shape& shape, const 
   STEPControl_Writer writer;
   Interface_Static::SetCVal("write.step.schema", "AP214IS");
   Interface_Static::SetCVal("write.step.unit", "MM");
-  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
+  // Without the entity graph (compgraph false): only the work session's own selections use it.
+  if (writer.Transfer(shape, STEPControl_AsIs, false) != IFSelect_RetDone)
     throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to STEP");
   const Handle(Transfer_FinderProcess) finder = writer.WS()->TransferWriter()->FinderProcess();
   for (std::size_t i = 0; i < faces.size(); ++i) {
@@ -148,7 +211,7 @@ void write_named_STEP(const std::string& file, const TopoDS_Shape& shape, const 
     product->SetId(new TCollection_HAsciiString(name.c_str()));
     product->SetName(new TCollection_HAsciiString(name.c_str()));
   }
-  if (writer.Write(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot write " + file);
+  write_STEP_model(file, writer);
 }
 
 }  // namespace
@@ -170,7 +233,7 @@ void write_IGES(const std::string& file, const std::vector<Patch_surface>& surfa
     if (!writer.AddShape(to_compound(surfaces)))
       throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the surfaces to IGES");
     writer.ComputeModel();
-    if (!writer.Write(file.c_str())) throw std::runtime_error("cannot write " + file);
+    write_file(file, [&](std::ostream& out) { return writer.Write(out); });
   });
 }
 
@@ -439,7 +502,7 @@ Brep_summary write_IGES(const std::string& file, const Watertight_model& model) 
     if (!writer.AddShape(b.shape))
       throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to IGES");
     writer.ComputeModel();
-    if (!writer.Write(file.c_str())) throw std::runtime_error("cannot write " + file);
+    write_file(file, [&](std::ostream& out) { return writer.Write(out); });
   });
   return summary;
 }
