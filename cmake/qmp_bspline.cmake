@@ -56,7 +56,7 @@ if(OpenCASCADE_FOUND)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_include_directories(qmp_bspline_occt SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-  target_link_libraries(qmp_bspline_occt PUBLIC Eigen3::Eigen PRIVATE ${QMP_OCCT_LIBRARIES})
+  target_link_libraries(qmp_bspline_occt PUBLIC Eigen3::Eigen PRIVATE TBB::tbb ${QMP_OCCT_LIBRARIES})
   target_compile_definitions(qmp_bspline_occt INTERFACE QMP_WITH_OCCT)
   target_compile_features(qmp_bspline_occt PUBLIC cxx_std_17)
   install(TARGETS qmp_bspline_occt EXPORT qmpTargets

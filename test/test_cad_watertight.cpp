@@ -17,6 +17,7 @@
 
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 
+#include <tbb/task_arena.h>
 #include <boost/property_map/property_map.hpp>
 #include <nlohmann/json.hpp>
 
@@ -441,6 +442,37 @@ INSTANTIATE_TEST_SUITE_P(Meshes, CadSharedMesh,
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return name;
                          });
+
+// The STEP data section is formatted by blocks of entities in parallel: the file is the same, byte
+// for byte but for the time stamp in its header, whatever the number of threads. The rockerarm's
+// model has some 46,000 entities, so several blocks.
+TEST(CadWatertight, StepFileIsTheSameWhateverTheThreadCount) {
+#ifdef QMP_WITH_OCCT
+  const fs::path dir = shared_meshes();
+  if (dir.empty()) GTEST_SKIP() << "no shared meshes";
+  Mesh m;
+  qmp::IO::read_quad_mesh((dir / "paper/rockerarm.obj").string(), m);
+  const auto model = qmp::bspline::fit_watertight(m, patch_map(m, partition(m, true)));
+  Scratch s("threads");
+  auto written_with = [&](int threads) {
+    const std::string file = s("rockerarm_" + std::to_string(threads) + ".step");
+    tbb::task_arena(threads).execute([&] { qmp::bspline::write_STEP(file, model, "rockerarm"); });
+    std::istringstream in(slurp(file));
+    std::string text, line;
+    while (std::getline(in, line))
+      if (line.rfind("FILE_NAME(", 0) != 0) text += line + "\n";  // the time stamp's line
+    return text;
+  };
+  const std::string one = written_with(1);
+  std::size_t entities = 0;
+  for (std::size_t at = one.find("\n#"); at != std::string::npos; at = one.find("\n#", at + 1)) ++entities;
+  EXPECT_GT(entities, 40000u);
+  EXPECT_EQ(written_with(2), one);
+  EXPECT_EQ(written_with(4), one);
+#else
+  GTEST_SKIP() << "built without OpenCASCADE";
+#endif
+}
 
 // The watertight model of the partition of the mesh in `file` by the stages `np`, checked by
 // `check_watertight()`, which returns its continuity.

@@ -1,6 +1,8 @@
 // The OpenCASCADE part of the B-spline module: include/qmp/bspline/step_export.h says what and why.
 #include <qmp/bspline/step_export.h>
 
+#include <qmp/bspline/internal/parallel.h>
+
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRep_Builder.hxx>
 #include <Geom_BSplineSurface.hxx>
@@ -18,6 +20,7 @@
 #include <StepData_Protocol.hxx>
 #include <StepData_StepModel.hxx>
 #include <StepData_StepWriter.hxx>
+#include <StepData_WriterLib.hxx>
 #include <StepRepr_RepresentationItem.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
@@ -165,12 +168,44 @@ void write_file(const std::string& file, Print print) {
 // Writes the translated model as `STEPControl_Writer::Write` does, without the work session's
 // `SendAll`: that first builds the graph of the model's entities and a copy map of all of them,
 // for file splitting and modifiers that this export does not use.
+//
+// The data section is formatted in parallel, by blocks of consecutive entities, each block into
+// a string of its own (which also frees the writer's lines, one OpenCASCADE string each, as it
+// goes); the blocks are then written in order. An entity's text depends only on the entity and on
+// the numbers of the entities it refers to (the model's, fixed): `StepData_StepWriter::SendEntity`
+// starts each entity on a new line with a cleared line state, so a writer of its own per block
+// gives the lines that `StepData_StepWriter::SendModel` gives. Around the entities, `SendModel`
+// writes the header section and, if the model had failed checks when it was read, comments (a
+// translated model was not read).
 void write_STEP_model(const std::string& file, STEPControl_Writer& writer) {
   const Handle(StepData_Protocol) protocol = Handle(StepData_Protocol)::DownCast(writer.WS()->Protocol());
   if (protocol.IsNull()) throw std::runtime_error("cannot write " + file + ": OpenCASCADE has no STEP protocol");
-  StepData_StepWriter step(writer.Model());
-  step.SendModel(protocol);
-  write_file(file, [&](std::ostream& out) { return step.Print(out); });
+  const Handle(StepData_StepModel) model = writer.Model();
+  StepData_StepWriter header(model);
+  header.SendModel(protocol, true);        // the header section only
+  const StepData_WriterLib lib(protocol);  // made here: its constructor updates a static cache
+  constexpr int block = 1 << 14;           // entities per block
+  const int entities = model->NbEntities();
+  std::vector<std::string> blocks((entities + block - 1) / block);
+  internal::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1),
+                         [&](const tbb::blocked_range<std::size_t>& range) {
+                           for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                             StepData_StepWriter data(model);
+                             const int first = static_cast<int>(b) * block + 1;
+                             for (int i = first; i < first + block && i <= entities; ++i) data.SendEntity(i, lib);
+                             std::ostringstream text;
+                             data.Print(text);
+                             blocks[b] = text.str();
+                           }
+                         });
+  write_file(file, [&](std::ostream& out) {
+    out << "ISO-10303-21;\n";
+    const bool printed = header.Print(out);
+    out << "DATA;\n";
+    for (const std::string& b : blocks) out.write(b.data(), static_cast<std::streamsize>(b.size()));
+    out << "ENDSEC;\nEND-ISO-10303-21;\n";
+    return printed && out.good();
+  });
 }
 
 // The model's name: `name`, else the stem of `file`, else a generic one (a STEP product needs one).
