@@ -34,6 +34,7 @@
 #include <XSControl_TransferWriter.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -171,7 +172,8 @@ void write_file(const std::string& file, Print print) {
 //
 // The data section is formatted in parallel, by blocks of consecutive entities, each block into
 // a string of its own (which also frees the writer's lines, one OpenCASCADE string each, as it
-// goes); the blocks are then written in order. An entity's text depends only on the entity and on
+// goes), a few blocks per thread at a time, written in order before the next ones are formatted
+// (so that the text is not all held at once). An entity's text depends only on the entity and on
 // the numbers of the entities it refers to (the model's, fixed): `StepData_StepWriter::SendEntity`
 // starts each entity on a new line with a cleared line state, so a writer of its own per block
 // gives the lines that `StepData_StepWriter::SendModel` gives. Around the entities, `SendModel`
@@ -185,24 +187,30 @@ void write_STEP_model(const std::string& file, STEPControl_Writer& writer) {
   header.SendModel(protocol, true);        // the header section only
   const StepData_WriterLib lib(protocol);  // made here: its constructor updates a static cache
   constexpr int block = 1 << 14;           // entities per block
+  constexpr std::size_t blocks_at_once = 16;
   const int entities = model->NbEntities();
-  std::vector<std::string> blocks((entities + block - 1) / block);
-  internal::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1),
-                         [&](const tbb::blocked_range<std::size_t>& range) {
-                           for (std::size_t b = range.begin(); b != range.end(); ++b) {
-                             StepData_StepWriter data(model);
-                             const int first = static_cast<int>(b) * block + 1;
-                             for (int i = first; i < first + block && i <= entities; ++i) data.SendEntity(i, lib);
-                             std::ostringstream text;
-                             data.Print(text);
-                             blocks[b] = text.str();
-                           }
-                         });
+  const std::size_t blocks = (entities + block - 1) / block;
   write_file(file, [&](std::ostream& out) {
     out << "ISO-10303-21;\n";
     const bool printed = header.Print(out);
     out << "DATA;\n";
-    for (const std::string& b : blocks) out.write(b.data(), static_cast<std::streamsize>(b.size()));
+    std::vector<std::string> texts(blocks_at_once);
+    for (std::size_t start = 0; start < blocks; start += blocks_at_once) {
+      const std::size_t end = std::min(blocks, start + blocks_at_once);
+      internal::parallel_for(tbb::blocked_range<std::size_t>(start, end, 1),
+                             [&](const tbb::blocked_range<std::size_t>& range) {
+                               for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                                 StepData_StepWriter data(model);
+                                 const int first = static_cast<int>(b) * block + 1;
+                                 for (int i = first; i < first + block && i <= entities; ++i) data.SendEntity(i, lib);
+                                 std::ostringstream text;
+                                 data.Print(text);
+                                 texts[b - start] = text.str();
+                               }
+                             });
+      for (std::size_t b = start; b < end; ++b)
+        out.write(texts[b - start].data(), static_cast<std::streamsize>(texts[b - start].size()));
+    }
     out << "ENDSEC;\nEND-ISO-10303-21;\n";
     return printed && out.good();
   });
