@@ -1,6 +1,8 @@
 // The OpenCASCADE part of the B-spline module: include/qmp/bspline/step_export.h says what and why.
 #include <qmp/bspline/step_export.h>
 
+#include <qmp/bspline/internal/parallel.h>
+
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRep_Builder.hxx>
 #include <Geom_BSplineSurface.hxx>
@@ -15,7 +17,10 @@
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
 #include <StepBasic_Product.hxx>
+#include <StepData_Protocol.hxx>
 #include <StepData_StepModel.hxx>
+#include <StepData_StepWriter.hxx>
+#include <StepData_WriterLib.hxx>
 #include <StepRepr_RepresentationItem.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
@@ -29,8 +34,11 @@
 #include <XSControl_TransferWriter.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <algorithm>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 
 namespace qmp {
@@ -111,6 +119,103 @@ void occt_call(const std::string& what, F f) {
   }
 }
 
+// A file written through a large buffer that flushes (`std::endl`, `std::flush`) do not empty:
+// OpenCASCADE's IGES writer ends each of its 80-column lines with `std::endl`, which on a
+// `std::ofstream` is one system call per line (most of the IGES time at 1M quads).
+class Unflushed_file : public std::streambuf {
+ public:
+  explicit Unflushed_file(const std::string& file) : out_(file, std::ios::binary | std::ios::trunc), buffer_(1 << 20) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  bool is_open() const { return out_.is_open(); }
+  /// Writes what is buffered and closes the file; false if anything failed since it was opened.
+  bool close() {
+    const bool drained = drain();
+    out_.close();
+    return drained && !out_.fail();
+  }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override { return out_ ? 0 : -1; }
+
+ private:
+  bool drain() {
+    out_.write(pbase(), pptr() - pbase());
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return static_cast<bool>(out_);
+  }
+  std::ofstream out_;
+  std::vector<char> buffer_;
+};
+
+// Opens `file`, lets `print` write to it and closes it.
+template <typename Print>
+void write_file(const std::string& file, Print print) {
+  Unflushed_file buffer(file);
+  if (!buffer.is_open()) throw std::runtime_error("cannot write " + file);
+  std::ostream out(&buffer);
+  const bool printed = out && print(out);
+  if (!buffer.close() || !printed) throw std::runtime_error("cannot write " + file);
+}
+
+// Writes the translated model as `STEPControl_Writer::Write` does, without the work session's
+// `SendAll`: that first builds the graph of the model's entities and a copy map of all of them,
+// for file splitting and modifiers that this export does not use.
+//
+// The data section is formatted in parallel, by blocks of consecutive entities, each block into
+// a string of its own (which also frees the writer's lines, one OpenCASCADE string each, as it
+// goes), a few blocks per thread at a time, written in order before the next ones are formatted
+// (so that the text is not all held at once). An entity's text depends only on the entity and on
+// the numbers of the entities it refers to (the model's, fixed): `StepData_StepWriter::SendEntity`
+// starts each entity on a new line with a cleared line state, so a writer of its own per block
+// gives the lines that `StepData_StepWriter::SendModel` gives. Around the entities, `SendModel`
+// writes the header section and, if the model had failed checks when it was read, comments (a
+// translated model was not read).
+void write_STEP_model(const std::string& file, STEPControl_Writer& writer) {
+  const Handle(StepData_Protocol) protocol = Handle(StepData_Protocol)::DownCast(writer.WS()->Protocol());
+  if (protocol.IsNull()) throw std::runtime_error("cannot write " + file + ": OpenCASCADE has no STEP protocol");
+  const Handle(StepData_StepModel) model = writer.Model();
+  StepData_StepWriter header(model);
+  header.SendModel(protocol, true);        // the header section only
+  const StepData_WriterLib lib(protocol);  // made here: its constructor updates a static cache
+  constexpr int block = 1 << 14;           // entities per block
+  constexpr std::size_t blocks_at_once = 16;
+  const int entities = model->NbEntities();
+  const std::size_t blocks = (entities + block - 1) / block;
+  write_file(file, [&](std::ostream& out) {
+    out << "ISO-10303-21;\n";
+    const bool printed = header.Print(out);
+    out << "DATA;\n";
+    std::vector<std::string> texts(blocks_at_once);
+    for (std::size_t start = 0; start < blocks; start += blocks_at_once) {
+      const std::size_t end = std::min(blocks, start + blocks_at_once);
+      internal::parallel_for(tbb::blocked_range<std::size_t>(start, end, 1),
+                             [&](const tbb::blocked_range<std::size_t>& range) {
+                               for (std::size_t b = range.begin(); b != range.end(); ++b) {
+                                 StepData_StepWriter data(model);
+                                 const int first = static_cast<int>(b) * block + 1;
+                                 for (int i = first; i < first + block && i <= entities; ++i) data.SendEntity(i, lib);
+                                 std::ostringstream text;
+                                 data.Print(text);
+                                 texts[b - start] = text.str();
+                               }
+                             });
+      for (std::size_t b = start; b < end; ++b)
+        out.write(texts[b - start].data(), static_cast<std::streamsize>(texts[b - start].size()));
+    }
+    out << "ENDSEC;\nEND-ISO-10303-21;\n";
+    return printed && out.good();
+  });
+}
+
 // The model's name: `name`, else the stem of `file`, else a generic one (a STEP product needs one).
 std::string model_name(const std::string& file, const std::string& name) {
   if (!name.empty()) return name;
@@ -128,7 +233,8 @@ void write_named_STEP(const std::string& file, const TopoDS_Shape& shape, const 
   STEPControl_Writer writer;
   Interface_Static::SetCVal("write.step.schema", "AP214IS");
   Interface_Static::SetCVal("write.step.unit", "MM");
-  if (writer.Transfer(shape, STEPControl_AsIs) != IFSelect_RetDone)
+  // Without the entity graph (compgraph false): only the work session's own selections use it.
+  if (writer.Transfer(shape, STEPControl_AsIs, false) != IFSelect_RetDone)
     throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to STEP");
   const Handle(Transfer_FinderProcess) finder = writer.WS()->TransferWriter()->FinderProcess();
   for (std::size_t i = 0; i < faces.size(); ++i) {
@@ -148,7 +254,7 @@ void write_named_STEP(const std::string& file, const TopoDS_Shape& shape, const 
     product->SetId(new TCollection_HAsciiString(name.c_str()));
     product->SetName(new TCollection_HAsciiString(name.c_str()));
   }
-  if (writer.Write(file.c_str()) != IFSelect_RetDone) throw std::runtime_error("cannot write " + file);
+  write_STEP_model(file, writer);
 }
 
 }  // namespace
@@ -170,7 +276,7 @@ void write_IGES(const std::string& file, const std::vector<Patch_surface>& surfa
     if (!writer.AddShape(to_compound(surfaces)))
       throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the surfaces to IGES");
     writer.ComputeModel();
-    if (!writer.Write(file.c_str())) throw std::runtime_error("cannot write " + file);
+    write_file(file, [&](std::ostream& out) { return writer.Write(out); });
   });
 }
 
@@ -439,7 +545,7 @@ Brep_summary write_IGES(const std::string& file, const Watertight_model& model) 
     if (!writer.AddShape(b.shape))
       throw std::runtime_error("cannot write " + file + ": OpenCASCADE cannot translate the model to IGES");
     writer.ComputeModel();
-    if (!writer.Write(file.c_str())) throw std::runtime_error("cannot write " + file);
+    write_file(file, [&](std::ostream& out) { return writer.Write(out); });
   });
   return summary;
 }
