@@ -28,12 +28,24 @@ using Graph = qmp::Motorcycle_graph<Mesh>;
 
 const auto paper = qmp::parameters::method(qmp::Method::fc).remove_flat_paths(true);
 
-// The max deviation of the watertight fit of `labels` (by face index), measured as `qmp fit` does.
-double exported_max_deviation(const Mesh& mesh, const std::vector<int>& labels) {
+struct Exported_fit {
+  double max_deviation;
+  double max_smooth_jump;  // degrees
+};
+
+// The max deviation and the largest normal jump across smooth joins of the watertight fit of
+// `labels` (by face index), measured as `qmp fit` does.
+Exported_fit measure_exported_fit(const Mesh& mesh, const std::vector<int>& labels) {
   const auto face_patch = boost::make_function_property_map<Mesh::Face_index>(
       [&labels](Mesh::Face_index f) { return labels[static_cast<std::size_t>(f)]; });
   const qmp::bspline::Watertight_model model = qmp::bspline::fit_watertight(mesh, face_patch);
-  return qmp::bspline::measure_deviation(mesh, model.patches, bp::samples_per_quad(8).face_patch_map(face_patch)).max;
+  const qmp::bspline::Deviation_report d =
+      qmp::bspline::measure_deviation(mesh, model.patches, bp::samples_per_quad(8).face_patch_map(face_patch));
+  return {d.max, qmp::bspline::measure_continuity(model, d.bbox_diagonal).max_normal_jump_smooth};
+}
+
+double exported_max_deviation(const Mesh& mesh, const std::vector<int>& labels) {
+  return measure_exported_fit(mesh, labels).max_deviation;
 }
 
 class Tolerance_on_shared_mesh : public ::testing::TestWithParam<const char*> {};
@@ -47,20 +59,27 @@ TEST_P(Tolerance_on_shared_mesh, ValidWithinToleranceAndNoMorePatches) {
   qmp::run_partition_stages(mg, paper);
   std::vector<int> paper_labels;
   const std::size_t paper_patches = mg.patch_labels(paper_labels);
-  const double paper_max = exported_max_deviation(mesh, paper_labels);
+  const Exported_fit paper_fit = measure_exported_fit(mesh, paper_labels);
+  const double paper_max = paper_fit.max_deviation;
 
   const qmp::bspline::Tolerance_layout t =
       qmp::bspline::reduce_to_tolerance(mesh, mg, bp::absolute_tolerance(paper_max, paper));
   EXPECT_TRUE(is_valid(mg, mesh));
   EXPECT_TRUE(t.within_tolerance);
   EXPECT_LE(t.deviation.max, paper_max);
+  EXPECT_EQ(t.paper_joins.max_normal_jump_smooth, paper_fit.max_smooth_jump);
+  EXPECT_LE(t.joins.max_normal_jump_smooth, paper_fit.max_smooth_jump);
   EXPECT_EQ(t.patches_before, paper_patches);
   EXPECT_LE(t.patches, paper_patches);
   std::vector<int> labels;
   EXPECT_EQ(mg.patch_labels(labels), t.patches);
   EXPECT_EQ(labels, t.face_patch);
-  // the model handed back is the fit of the result, measured again from scratch
-  EXPECT_LE(exported_max_deviation(mesh, labels), paper_max);
+  // the model handed back is the fit of the result, measured again from scratch (the figures of a
+  // later round reuse the unchanged surfaces' of the round before: the same, bit for bit)
+  const Exported_fit result_fit = measure_exported_fit(mesh, labels);
+  EXPECT_EQ(result_fit.max_deviation, t.deviation.max);
+  EXPECT_LE(result_fit.max_deviation, paper_max);
+  EXPECT_LE(result_fit.max_smooth_jump, paper_fit.max_smooth_jump);
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, Tolerance_on_shared_mesh,

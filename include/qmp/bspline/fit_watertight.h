@@ -192,6 +192,9 @@ struct Continuity_report {
   /// Where the largest smooth-chain jump is: the chain (index into `model.chains`) and parameter.
   std::size_t worst_smooth_chain = 0;
   double worst_smooth_parameter = 0;
+  /// By chain (index into `model.chains`): the largest normal jump on it (degrees; feature chains
+  /// too, 0 on the border), to find the joins above a bound (the tolerance layout's check).
+  std::vector<double> max_normal_jump_by_chain;
   std::size_t smooth_chains = 0, feature_chains = 0, border_chains = 0;
   std::size_t samples = 0;
   int samples_per_edge = 0;
@@ -221,6 +224,7 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
   double sum_smooth = 0, sum_feature = 0;
   std::size_t count_smooth = 0, count_feature = 0;
   std::vector<double> smooth_angles;
+  r.max_normal_jump_by_chain.assign(model.chains.size(), 0.0);
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const Model_chain& mc = model.chains[c];
     const double edges = static_cast<double>(mc.vertices.size() - 1);
@@ -255,6 +259,7 @@ Continuity_report measure_continuity(const Watertight_model& model, SurfaceOf su
       const double n0 = normal[0].norm(), n1 = normal[1].norm();
       if (!(n0 > 0 && n1 > 0)) continue;  // a degenerate corner
       const double angle = std::atan2(normal[0].cross(normal[1]).norm(), normal[0].dot(normal[1])) * degrees;
+      r.max_normal_jump_by_chain[c] = std::max(r.max_normal_jump_by_chain[c], angle);
       if (mc.feature) {
         r.max_normal_jump_feature = std::max(r.max_normal_jump_feature, angle);
         sum_feature += angle;

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <map>
 #include <vector>
 
 namespace qmp {
@@ -29,13 +30,14 @@ namespace internal {
 class Patch_fit_judge {
  public:
   /// `points[v]`: vertex v's point; `frozen[f]`: face f may not change patch (a patch holding it
-  /// must stay as it is); `distance` built with local search on the same mesh.
+  /// must stay as it is; read at every `accept()`, so it may grow between searches); `distance`
+  /// built with local search on the same mesh.
   Patch_fit_judge(const qmp::internal::Quad_topology& m, const std::vector<Point_3>& points,
                   const Mesh_distance& distance, int samples_per_quad, double tolerance,
                   const std::vector<char>& frozen)
       : m_(m), points_(points), distance_(distance), k_(samples_per_quad), tolerance_(tolerance), frozen_(frozen) {}
 
-  /// The patches of the state the removals start from.
+  /// The patches of the state the removals start from (a search; the judge may serve several).
   void start(const std::vector<int>& labels) {
     labels_ = labels;
     count(labels_, sizes_);
@@ -75,8 +77,14 @@ class Patch_fit_judge {
       }
     for (std::size_t p = 0; p < new_sizes_.size(); ++p) {
       if (changed_faces_[p].empty()) continue;
-      ++fitted_;
-      if (!within(labels, changed_faces_[p])) {
+      // The verdict depends on the faces alone (their grid, its fit): a patch met before, in this
+      // search or an earlier one, is not fitted again.
+      auto known = verdicts_.find(changed_faces_[p]);
+      if (known == verdicts_.end()) {
+        ++fitted_;
+        known = verdicts_.emplace(changed_faces_[p], within(labels, changed_faces_[p])).first;
+      }
+      if (!known->second) {
         ++refused_deviation_;
         return false;
       }
@@ -139,7 +147,8 @@ class Patch_fit_judge {
   std::vector<int> labels_;                     // the kept state's patches
   std::vector<std::size_t> sizes_, new_sizes_;  // faces per patch
   std::vector<int> old_of_;
-  std::vector<std::vector<int>> changed_faces_;
+  std::vector<std::vector<int>> changed_faces_;  // of each new patch, by increasing index
+  std::map<std::vector<int>, bool> verdicts_;    // whether the patch of those faces is within
   std::vector<Point_3> grid_points_;
   qmp::internal::Analysis_scratch scratch_;
   Free_end_solver solver_;
