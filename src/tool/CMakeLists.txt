@@ -39,10 +39,10 @@ target_link_libraries(qmp_cli PRIVATE qmp::qmp nlohmann_json::nlohmann_json qmp_
 target_compile_definitions(qmp_cli PRIVATE QMP_VERSION="${PROJECT_VERSION}")
 # The `fit` subcommand, when the B-spline fitting module is built.
 if(TARGET qmp::bspline AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fit_command.cpp)
-  target_sources(qmp_cli PRIVATE fit_command.cpp)
+  target_sources(qmp_cli PRIVATE fit_command.cpp cli_tolerance.cpp)  # the only ones that compile the fitting
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     # GCC 12's false positive in std::vector's inlined copy assignment (see test/CMakeLists.txt)
-    set_source_files_properties(fit_command.cpp cli_partition.cpp PROPERTIES COMPILE_OPTIONS -Wno-nonnull)
+    set_source_files_properties(fit_command.cpp cli_tolerance.cpp PROPERTIES COMPILE_OPTIONS -Wno-nonnull)
   endif()
   target_link_libraries(qmp_cli PRIVATE qmp::bspline)
   target_compile_definitions(qmp_cli PRIVATE QMP_WITH_BSPLINE)

@@ -6,9 +6,6 @@
 
 #include <qmp/Partition_recorder.h>
 #include <qmp/partition_quad_mesh.h>
-#ifdef QMP_WITH_BSPLINE
-#include <qmp/bspline/tolerance_layout.h>
-#endif
 
 #include <parse_number.h>
 #include <partition_settings.h>
@@ -23,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -96,12 +94,11 @@ struct Partition_options {
   double smooth_angle = qmp::defaults::smooth_angle;  // radians
   bool stages = false;  // also run the methods before this one (mcg, sc, pf), for the report
   std::optional<qmp_common::Tolerance_value> tolerance;  // --tolerance: the tolerance layout (fc, qmp fit's surfaces)
-  int fit_samples_per_quad =
-      qmp::bspline::defaults::samples_per_quad;  // of the tolerance layout's deviation (qmp fit's --samples-per-quad)
-  double fit_feature_angle =
-      qmp::bspline::defaults::feature_angle;  // of its watertight fit (qmp fit's --feature-angle)
-  bool fit_exact_deviation = false;           // of its last measure (qmp fit's --exact-deviation)
-  std::vector<std::string> given;             // the options given on the command line, for check()
+  // qmp fit's settings of the tolerance layout's fit; unset, the B-spline module's defaults
+  std::optional<int> fit_samples_per_quad;  // of its deviation (qmp fit's --samples-per-quad)
+  std::optional<double> fit_feature_angle;  // of its watertight fit (qmp fit's --feature-angle)
+  bool fit_exact_deviation = false;         // of its last measure (qmp fit's --exact-deviation)
+  std::vector<std::string> given;           // the options given on the command line, for check()
 
   /// \throws Usage_error for an option that does nothing with the chosen method (`--tau` without
   /// fc, `--smooth-angle` without removal or with `--no-smoothness`, `--stages` with mcg, `--seed`
@@ -178,6 +175,10 @@ bool parse_partition_option(const std::vector<std::string>& args, std::size_t& i
 /// The help text of the partition options.
 extern const char* const partition_options_help;
 
+/// The layout by tolerance of `--tolerance` (a `qmp::bspline::Tolerance_layout`, cli_tolerance.h), opaque
+/// here so that the subcommands compile no fitting: only cli_tolerance.cpp and fit_command.cpp see it.
+struct Tolerance_outcome;
+
 /// A partition of the mesh read from a file, checked by `qmp::Motorcycle_graph::check()`.
 struct Partition_outcome {
   Mesh mesh;
@@ -196,42 +197,23 @@ struct Partition_outcome {
   std::vector<std::size_t> extraordinary_vertices;         // vertex indices
   bool has_removal = false;
   qmp::Removal_statistics removal;
-  Paper_table table;  // for fc
-#ifdef QMP_WITH_BSPLINE
-  std::optional<qmp::bspline::Tolerance_layout> tolerance;  // with --tolerance
-#endif
+  Paper_table table;                             // for fc
+  std::shared_ptr<Tolerance_outcome> tolerance;  // with --tolerance (a shared_ptr: its type is incomplete here)
 };
 
 #ifdef QMP_WITH_BSPLINE
-/// The tolerance layout's figures for the reports (doc/tolerance.md).
-inline nlohmann::ordered_json tolerance_json(const qmp::bspline::Tolerance_layout& t) {
-  return {{"tolerance", t.tolerance},
-          {"tolerance_relative", t.bbox_diagonal > 0 ? t.tolerance / t.bbox_diagonal : 0.0},
-          {"patches_before", t.patches_before},
-          {"patches", t.patches},
-          {"removed", t.removed},
-          {"tried", t.tried},
-          {"refused_by_kink", t.removal.rejected_kink},
-          {"refused_by_structure", t.removal.rejected_structure},
-          {"refused_by_deviation", t.refused_deviation},
-          {"refused_frozen", t.refused_frozen},
-          {"patches_fitted", t.patches_fitted},
-          {"rounds", t.rounds},
-          {"frozen_faces", t.frozen_faces},
-          {"max_deviation", t.deviation.max},
-          {"max_deviation_relative", t.deviation.max_relative},
-          {"within_tolerance", t.within_tolerance}};
-}
+/// The tolerance layout's figures for the reports ("Layouts by tolerance" in doc/bspline.md).
+nlohmann::ordered_json tolerance_json(const Tolerance_outcome& t);
 
 /// One line: the paper's patches, the tolerance layout's, and its deviation.
-inline std::string tolerance_summary(const qmp::bspline::Tolerance_layout& t) {
-  std::ostringstream out;
-  out << "tolerance " << t.tolerance << " (" << t.tolerance / t.bbox_diagonal
-      << " of the diagonal): " << t.patches_before << " -> " << t.patches << " patches, max deviation "
-      << t.deviation.max << " (" << t.deviation.max_relative << "), " << t.rounds
-      << (t.rounds == 1 ? " round" : " rounds") << "\n";
-  return out.str();
-}
+std::string tolerance_summary(const Tolerance_outcome& t);
+
+/// Removes the paths of `mg`'s partition of `mesh` (read from `input`) that the tolerance of
+/// `options` allows (`qmp::bspline::reduce_to_tolerance()`, with the named parameters of `method`).
+/// \throws std::runtime_error when the paper's layout itself deviates beyond the tolerance.
+std::shared_ptr<Tolerance_outcome> reduce_to_tolerance(const std::string& input, const Mesh& mesh,
+                                                       qmp::Motorcycle_graph<Mesh>& mg,
+                                                       const Partition_options& options, qmp::Method method);
 #endif
 
 /// Reads `input`, partitions it and checks the result; calls `options.check()` first.

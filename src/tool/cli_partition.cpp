@@ -307,35 +307,8 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
 #ifdef QMP_WITH_BSPLINE
     if (options.tolerance) {
       clock = std::chrono::steady_clock::now();  // the stages' times are the recorder's
-      namespace bp = qmp::bspline::parameters;
-      const auto fit = [&](const auto& tolerance) {
-        return bp::samples_per_quad(
-            options.fit_samples_per_quad,
-            bp::feature_angle(options.fit_feature_angle, bp::exact_deviation(options.fit_exact_deviation, tolerance)));
-      };
-      out.tolerance =
-          options.tolerance->absolute
-              ? qmp::bspline::reduce_to_tolerance(out.mesh, mg,
-                                                  fit(bp::absolute_tolerance(options.tolerance->value, np)))
-              : qmp::bspline::reduce_to_tolerance(out.mesh, mg, fit(bp::tolerance(options.tolerance->value, np)));
+      out.tolerance = reduce_to_tolerance(input, out.mesh, mg, options, method);
       lap("tolerance");
-      const qmp::bspline::Tolerance_layout& t = *out.tolerance;
-      auto round_up = [](double x) {  // to 3 significant digits, so that the value suggested is enough
-        const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2);
-        return std::ceil(x / unit) * unit;
-      };
-      if (!t.within_tolerance) {
-        const qmp::bspline::Patch_deviation& worst =
-            *std::max_element(t.deviation.patches.begin(), t.deviation.patches.end(),
-                              [](const auto& a, const auto& b) { return a.max < b.max; });
-        std::ostringstream message;
-        message << input << ": the paper's layout itself deviates by " << t.deviation.max_relative
-                << " of the bounding-box diagonal (" << t.deviation.max << ", at patch " << worst.patch
-                << "), beyond the tolerance " << t.tolerance / t.bbox_diagonal << " (" << t.tolerance
-                << "): removing paths cannot bring it within; give --tolerance " << round_up(t.deviation.max_relative)
-                << " or more";
-        throw std::runtime_error(message.str());
-      }
     }
 #endif
   });

@@ -5,6 +5,7 @@
 #include "fit_command.h"
 
 #include "cli_common.h"
+#include "cli_tolerance.h"
 #include "html_view.h"  // --html (the HTML viewer hook)
 
 #include <qmp/bspline/deviation.h>
@@ -471,7 +472,7 @@ int run_fit(const std::vector<std::string>& args) {
   std::vector<Patch_surface> surfaces;   // uniform
   qmp::bspline::Watertight_model model;  // watertight; the topology only for uniform
   if (r.tolerance) {                     // the tolerance layout fitted and measured its result, as below
-    model = std::move(r.tolerance->model);
+    model = std::move(r.tolerance->layout.model);
   } else if (o.watertight) {
     model = qmp::bspline::fit_watertight(r.mesh, face_patch, bp::feature_angle(o.feature_angle));
   } else {
@@ -483,7 +484,7 @@ int run_fit(const std::vector<std::string>& args) {
       o.samples_per_quad, bp::keep_samples(!o.sampled.empty() || !o.html.empty(),
                                            bp::exact_deviation(o.exact_deviation).face_patch_map(face_patch)));
   const bool keep_samples = !o.sampled.empty() || !o.html.empty();
-  const qmp::bspline::Deviation_report d = r.tolerance && !keep_samples ? std::move(r.tolerance->deviation)
+  const qmp::bspline::Deviation_report d = r.tolerance && !keep_samples ? std::move(r.tolerance->layout.deviation)
                                            : o.watertight
                                                ? qmp::bspline::measure_deviation(r.mesh, model.patches, deviation_np)
                                                : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
