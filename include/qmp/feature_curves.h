@@ -40,6 +40,8 @@
 #include <qmp/partition_types.h>
 
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 namespace qmp {
 
@@ -55,6 +57,19 @@ double straight_chain_coverage(const MotorcycleGraph& mg, double rho, std::size_
   const std::vector<double>& theta = mg.dihedral_angles();
   return internal::straight_chain_share(
       mg.topology(), [&](int e) { return mg.is_feature_edge(e, rho); }, theta, min_edges);
+}
+
+/// \ingroup PkgQmpFeatures
+/// The feature edges (theta > `rho`) of the mesh of `mg` (a `Motorcycle_graph`) on no maximal
+/// straight chain of at least `min_edges` feature edges: the weight `straight_chain_coverage()`
+/// leaves out, each edge as the indices of its two vertices. No straight path can follow them; on a
+/// remesh whose quads are not aligned with the sharp edges, they are the creases zigzagging across
+/// the quads.
+template <typename MotorcycleGraph>
+std::vector<std::pair<int, int>> feature_edges_off_straight_chains(const MotorcycleGraph& mg, double rho,
+                                                                   std::size_t min_edges) {
+  return internal::edge_vertex_pairs(
+      mg.topology(), internal::edges_off_straight_chains(mg.topology(), mg.feature_edges(rho), min_edges));
 }
 
 }  // namespace qmp

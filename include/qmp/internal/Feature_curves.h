@@ -319,17 +319,13 @@ inline Feature_coverage feature_coverage(const Quad_topology& m, const std::vect
   return c;
 }
 
-/// The share of the feature edges' weight (`feature(e)` for a feature edge, of weight `theta[e]`)
-/// that lies on maximal straight chains of at least `min_edges` feature edges: chains that pass only
-/// through regular interior vertices, straight on, as a path does.
-template <typename IsFeature>
-double straight_chain_share(const Quad_topology& t, const IsFeature& is_feature, const std::vector<double>& theta,
-                            std::size_t min_edges) {
+/// Calls `f(chain)` with each maximal straight chain of feature edges (`feature[e]` for a feature
+/// edge), its edge indices from one end: chains that pass only through regular interior vertices,
+/// straight on, as a path does. Every feature edge is on exactly one chain.
+template <typename F>
+void for_each_straight_chain(const Quad_topology& t, const std::vector<char>& feature, F&& f) {
   const int ne = t.number_of_edges();
-  std::vector<char> feature(static_cast<std::size_t>(ne)), seen(static_cast<std::size_t>(ne), 0);
-  double total = 0, on_chains = 0;
-  for (int e = 0; e < ne; ++e)
-    if ((feature[e] = is_feature(e))) total += theta[e];
+  std::vector<char> seen(static_cast<std::size_t>(ne), 0);
   std::vector<int> chain;
   for (int e = 0; e < ne; ++e) {
     if (!feature[e] || seen[e]) continue;
@@ -343,9 +339,37 @@ double straight_chain_share(const Quad_topology& t, const IsFeature& is_feature,
         seen[next_edge] = 1;
         chain.push_back(next_edge);
       }
+    f(static_cast<const std::vector<int>&>(chain));
+  }
+}
+
+/// The feature edges (`feature[e]`) on no straight chain of at least `min_edges` of them
+/// (`for_each_straight_chain()`): by edge index, 1 for such an edge.
+inline std::vector<char> edges_off_straight_chains(const Quad_topology& t, const std::vector<char>& feature,
+                                                   std::size_t min_edges) {
+  std::vector<char> off(feature.size(), 0);
+  for_each_straight_chain(t, feature, [&](const std::vector<int>& chain) {
+    if (chain.size() < min_edges)
+      for (int c : chain) off[c] = 1;
+  });
+  return off;
+}
+
+/// The share of the feature edges' weight (`feature(e)` for a feature edge, of weight `theta[e]`)
+/// that lies on maximal straight chains of at least `min_edges` feature edges
+/// (`for_each_straight_chain()`); 1 without feature edges.
+template <typename IsFeature>
+double straight_chain_share(const Quad_topology& t, const IsFeature& is_feature, const std::vector<double>& theta,
+                            std::size_t min_edges) {
+  const int ne = t.number_of_edges();
+  std::vector<char> feature(static_cast<std::size_t>(ne));
+  double total = 0, on_chains = 0;
+  for (int e = 0; e < ne; ++e)
+    if ((feature[e] = is_feature(e))) total += theta[e];
+  for_each_straight_chain(t, feature, [&](const std::vector<int>& chain) {
     if (chain.size() >= min_edges)
       for (int c : chain) on_chains += theta[c];
-  }
+  });
   return total > 0 ? on_chains / total : 1.0;
 }
 
