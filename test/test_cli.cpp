@@ -2,6 +2,7 @@
 #include "test_support.h"
 
 #include <qmp/IO/read_quad_mesh.h>
+#include <qmp/feature_curves.h>
 #include <qmp/generators.h>
 #include <qmp/partition_quad_mesh.h>
 
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -782,6 +784,62 @@ TEST(Cli, NothingToCoverIsSaid) {
   const double weight = nlohmann::json::parse(slurp(json))["feature_coverage"]["weight"];
   EXPECT_GT(weight, 0);
   EXPECT_LE(weight, 1);
+}
+
+// A sheet of 24 x 24 quads folded by 60 degrees along a crease: along a grid line (aligned) or
+// across the quads at `degrees` to the grid lines (the crease then follows the quads as a
+// staircase, as on a remesh not aligned with the sharp edges). The report gives the share of the
+// feature weight on no straight chain and those edges; the tool warns when it is most of it.
+TEST(Cli, SharpEdgesAcrossTheQuadsAreReported) {
+  const auto d = scratch_dir() / "zigzag";
+  std::filesystem::create_directories(d);
+  auto folded = [&](double degrees) {
+    Mesh m;
+    make_planar_cells(m, {{0, 0}}, 24);
+    const double c = std::cos(degrees * CGAL_PI / 180), s = std::sin(degrees * CGAL_PI / 180);
+    for (Mesh::Vertex_index v : vertices(m)) {
+      const Point p = m.point(v);
+      m.point(v) = Point(p.x(), p.y(), std::sqrt(3.0) * std::max(0.0, c * (p.x() - 0.5) + s * (p.y() - 0.5)));
+    }
+    const auto file = d / ("fold_" + std::to_string(static_cast<int>(degrees)) + ".off");
+    std::ofstream out(file);
+    CGAL::IO::write_OFF(out, m, CGAL::parameters::stream_precision(17));
+    return std::make_pair(file, m);
+  };
+  for (double degrees : {0.0, 35.0, 45.0}) {
+    const auto [file, mesh] = folded(degrees);
+    const auto json = d / "r.json";
+    const Cli_run r = run_qmp("partition " + file.string() + " --quiet --report " + json.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json report = nlohmann::json::parse(slurp(json));
+    const nlohmann::json& coverage = report["feature_coverage"];
+    const nlohmann::json& off = coverage["off_straight_chains"];
+    ASSERT_GT(coverage["feature_edges"].get<int>(), 0) << degrees;
+    EXPECT_EQ(off["min_edges"], 3);
+    // the figure is the library's, and the edges are feature edges
+    const qmp::Motorcycle_graph<Mesh> mg(mesh);
+    EXPECT_DOUBLE_EQ(off["weight"].get<double>(), 1 - qmp::straight_chain_coverage(mg, qmp::defaults::rho, 3));
+    std::set<std::pair<int, int>> feature;
+    for (const auto& e : coverage["edges"]) feature.emplace(std::minmax(e[0].get<int>(), e[1].get<int>()));
+    for (const auto& e : off["edges"]) EXPECT_TRUE(feature.count(std::minmax(e[0].get<int>(), e[1].get<int>())));
+    if (degrees == 0) {  // one straight crease from border to border: a feature curve, no warning
+      EXPECT_EQ(off["weight"].get<double>(), 0);
+      EXPECT_TRUE(off["edges"].empty());
+      EXPECT_EQ(report["feature_curves"].size(), 1u);
+      EXPECT_EQ(r.err, "");
+    } else {  // a staircase of single steps: nothing a path can follow, and the tool says so
+      EXPECT_GT(off["weight"].get<double>(), 0.9) << degrees;
+      EXPECT_EQ(off["edges"].size(), coverage["feature_edges"].get<std::size_t>()) << degrees;
+      EXPECT_TRUE(report["feature_curves"].empty()) << degrees;
+      EXPECT_EQ(r.err.rfind("qmp: warning: " + file.string() + ": ", 0), 0u) << r.err;
+      EXPECT_NE(r.err.find("feature edges) lies on no straight chain of 3 or more feature edges"), std::string::npos)
+          << r.err;
+      EXPECT_NE(r.err.find("Remesh with the quads aligned to the sharp edges"), std::string::npos) << r.err;
+      // qmp fit says it too (when built with the fitting module)
+      const Cli_run fit = run_qmp("fit " + file.string() + " --quiet --report " + (d / "fit.json").string());
+      if (fit.err.find("unknown command") == std::string::npos) EXPECT_EQ(fit.err, r.err);
+    }
+  }
 }
 
 // qmp fit --surface uniform prints its STEP and IGES lines as the watertight model does.

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -189,6 +190,65 @@ TEST(Viewer, ShowsTheFeatureEdgesOffThePaths) {
   EXPECT_NE(slurp(d / "qmp.err").find("feature edge 0: 0-0 is not an edge of the mesh"), std::string::npos)
       << slurp(d / "qmp.err");
   EXPECT_FALSE(std::filesystem::exists(d / "bad.html"));
+}
+
+// The layer "feature edges on no straight chain": on a sheet of 24 x 24 quads folded by 60 degrees
+// along its diagonal, the crease is a staircase across the quads, every feature edge is on the
+// layer, shown by default, and the page warns as the tool does; folded along a grid line, the sheet
+// has no such edge and the page no such layer.
+TEST(Viewer, ShowsTheFeatureEdgesOnNoStraightChain) {
+  const auto d = scratch();
+  for (const bool diagonal : {true, false}) {
+    const std::string name = diagonal ? "diagonal_fold" : "aligned_fold";
+    const auto off = d / (name + ".off"), report = d / (name + ".json"), page = d / (name + ".html");
+    {
+      const int n = 24;
+      std::ofstream out(off);
+      out << "OFF\n" << (n + 1) * (n + 1) << " " << n * n << " 0\n";
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+          const double x = double(i) / n, y = double(j) / n, across = diagonal ? (x + y - 1) / std::sqrt(2.0) : x - 0.5;
+          out << x << " " << y << " " << std::sqrt(3.0) * std::max(0.0, across) << "\n";
+        }
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const int a = j * (n + 1) + i;
+          out << "4 " << a << " " << a + 1 << " " << a + n + 2 << " " << a + n + 1 << "\n";
+        }
+    }
+    ASSERT_EQ(run_qmp("partition " + off.string() + " --report " + report.string() + " --html " + page.string()), 0)
+        << slurp(d / "qmp.err");
+    const Json j = Json::parse(slurp(report));
+    const long listed = static_cast<long>(j["feature_coverage"]["off_straight_chains"]["edges"].size());
+    const Page_run shown = open_page(page, "selftest");
+    SKIP_WITHOUT_CHROMIUM(shown);
+    ASSERT_TRUE(shown.status.is_object());
+    EXPECT_EQ(shown.status.value("status", ""), "ok") << shown.status.dump();
+    EXPECT_EQ(shown.status.value("off_chain_edges", -1L), listed);
+    EXPECT_EQ(shown.status.value("zigzag_warning", !diagonal), diagonal) << shown.status.dump();
+    EXPECT_EQ(shown.dom.find("data-layer=\"offchains\"") != std::string::npos, diagonal);
+    if (diagonal) {
+      EXPECT_EQ(listed, j["feature_coverage"]["feature_edges"].get<long>());
+      EXPECT_EQ(shown.status.value("off_chain_edges_drawn", -1L), listed) << shown.status.dump();  // no path here
+      const Page_run hidden = open_page(page, "selftest&layers=surface,uncovered");
+      ASSERT_TRUE(hidden.status.is_object());
+      EXPECT_EQ(hidden.status.value("off_chain_edges_drawn", -1L), 0) << hidden.status.dump();
+      EXPECT_EQ(hidden.status.value("uncovered_edges", -1L), listed) << hidden.status.dump();
+    } else {
+      EXPECT_EQ(listed, 0);
+    }
+  }
+  // an edge on the layer that is not an edge of the mesh
+  Json bad = Json::parse(slurp(d / "diagonal_fold.json"));
+  bad["feature_coverage"]["off_straight_chains"]["edges"][0] = Json::array({0, 0});
+  std::ofstream(d / "bad_fold.json") << bad.dump();
+  EXPECT_EQ(run_qmp("view " + (d / "diagonal_fold.off").string() + " " + (d / "bad_fold.json").string() + " -o " +
+                    (d / "bad_fold.html").string()),
+            1);
+  EXPECT_NE(slurp(d / "qmp.err").find("feature edge off the chains 0: 0-0 is not an edge of the mesh"),
+            std::string::npos)
+      << slurp(d / "qmp.err");
+  EXPECT_FALSE(std::filesystem::exists(d / "bad_fold.html"));
 }
 
 // A report that does not belong to the mesh: a clear message, exit status 1, no page.

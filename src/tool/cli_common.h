@@ -179,6 +179,19 @@ extern const char* const partition_options_help;
 /// here so that the subcommands compile no fitting: only cli_tolerance.cpp and fit_command.cpp see it.
 struct Tolerance_outcome;
 
+/// A feature edge on a straight chain of fewer feature edges than this counts as on no straight
+/// chain (`qmp::straight_chain_coverage()`): a crease that crosses the quads at more than
+/// atan(1/2), about 27 degrees, to their edges runs as a staircase of one- and two-edge steps, which no
+/// straight path follows, while a crease along the quad edges is a chain of many, and even a short
+/// feature (a chamfer three quads long) counts as straight.
+constexpr std::size_t straight_chain_min_edges = 3;
+
+/// Above this share of the feature weight on no straight chain, the tool warns that the sharp edges
+/// do not run along the quad edges (`zigzag_warning()`). The shared meshes whose quads follow their
+/// sharp edges stay at 0.33 or below, a crease at 30 degrees or more to the quads gives 0.78 or more
+/// (the figures: doc/report.md).
+constexpr double zigzag_warning_share = 0.5;
+
 /// A partition of the mesh read from a file, checked by `qmp::Motorcycle_graph::check()`.
 struct Partition_outcome {
   Mesh mesh;
@@ -192,9 +205,11 @@ struct Partition_outcome {
   std::vector<Stage_result> stages;
   qmp::Flip_statistics flips;  // for pf and fc
   qmp::Feature_coverage coverage;
-  std::vector<std::pair<int, int>> feature_edges;          // the edges the coverage counts, by their vertices
-  std::vector<qmp::Indexed_feature_curve> feature_curves;  // for fc
-  std::vector<std::size_t> extraordinary_vertices;         // vertex indices
+  std::vector<std::pair<int, int>> feature_edges;  // the edges the coverage counts, by their vertices
+  double off_straight_chains = 0;  // the share of the feature weight on no straight chain (0 without feature edges)
+  std::vector<std::pair<int, int>> feature_edges_off_chains;  // those edges, by their vertices
+  std::vector<qmp::Indexed_feature_curve> feature_curves;     // for fc
+  std::vector<std::size_t> extraordinary_vertices;            // vertex indices
   bool has_removal = false;
   qmp::Removal_statistics removal;
   Paper_table table;                             // for fc
@@ -215,6 +230,10 @@ std::shared_ptr<Tolerance_outcome> reduce_to_tolerance(const std::string& input,
                                                        qmp::Motorcycle_graph<Mesh>& mg,
                                                        const Partition_options& options, qmp::Method method);
 #endif
+
+/// The warning that most of the feature weight of `r`'s mesh lies on no straight chain (more than
+/// `zigzag_warning_share`), with the figures and the remedy; empty if it does not.
+std::string zigzag_warning(const std::string& input, const Partition_outcome& r);
 
 /// Reads `input`, partitions it and checks the result; calls `options.check()` first.
 /// \throws Usage_error, qmp::Invalid_mesh_error for a bad file, qmp::Partition_failure if no valid partition

@@ -2,6 +2,7 @@
 #include "cli_common.h"
 
 #include <qmp/IO/read_quad_mesh.h>
+#include <qmp/feature_curves.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -220,6 +221,18 @@ Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, d
 
 }  // namespace
 
+std::string zigzag_warning(const std::string& input, const Partition_outcome& r) {
+  if (r.off_straight_chains <= zigzag_warning_share) return {};
+  std::ostringstream out;
+  out << "qmp: warning: " << input << ": " << r.off_straight_chains << " of the feature weight ("
+      << r.feature_edges_off_chains.size() << " of " << r.coverage.feature_edges
+      << " feature edges) lies on no straight chain of " << straight_chain_min_edges
+      << " or more feature edges: the sharp edges do not run along the quad edges but zigzag across the quads, "
+         "and no straight path, no feature curve, can follow them. Remesh with the quads aligned to the sharp "
+         "edges (a feature-aligned remesher, e.g. QuadriFlow with its sharp-feature option).\n";
+  return out.str();
+}
+
 Partition_outcome compute_partition(const std::string& input, const Partition_options& options) {
   options.check();
   Partition_outcome out;
@@ -318,6 +331,12 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.rho));
   out.feature_edges = mg.feature_edge_vertices(options.rho);  // those the coverage just decided, kept
+  if (out.coverage.feature_edges > 0) {
+    // at least 0: the share on chains sums the weights in another order than the total
+    out.off_straight_chains =
+        std::max(0.0, 1 - qmp::straight_chain_coverage(mg, options.rho, straight_chain_min_edges));
+    out.feature_edges_off_chains = qmp::feature_edges_off_straight_chains(mg, options.rho, straight_chain_min_edges);
+  }
   out.paths = mg.indexed_paths();
   out.feature_curves = mg.feature_curve_records();
   out.extraordinary_vertices = mg.extraordinary_vertices();

@@ -451,6 +451,7 @@ int run_fit(const std::vector<std::string>& args) {
   partition.fit_feature_angle = o.feature_angle;
   partition.fit_exact_deviation = o.exact_deviation;
   Partition_outcome r = compute_partition(o.input, partition);
+  std::cerr << zigzag_warning(o.input, r);
   std::vector<std::pair<std::string, double>> timings = r.timings_ms;
   auto clock = std::chrono::steady_clock::now();
   auto lap = [&](const char* what) {

@@ -181,17 +181,15 @@ double polyline_length(const Mesh_arrays& a, const std::vector<std::uint32_t>& v
 
 using Vertex_pair = std::pair<std::uint32_t, std::uint32_t>;  // an edge, the smaller vertex first
 
-// The report's `feature_coverage.edges` (the feature edges, theta > rho), each checked to be an
-// edge of the mesh; none if the report has no such list.
-std::vector<Vertex_pair> feature_edges(const Mesh& mesh, const Json& report) {
+// The edges `edges` of the report (its key `key`), each checked to be an edge of the mesh; `item`
+// names one in the messages.
+std::vector<Vertex_pair> edge_list(const Mesh& mesh, const Json& edges, const std::string& key,
+                                   const std::string& item) {
   std::vector<Vertex_pair> out;
-  auto coverage = report.find("feature_coverage");
-  if (coverage == report.end() || !coverage->is_object() || !coverage->contains("edges")) return out;
-  const Json& edges = (*coverage)["edges"];
-  if (!edges.is_array()) throw Invalid_report_error("the report's 'feature_coverage.edges' is not an array");
+  if (!edges.is_array()) throw Invalid_report_error("the report's '" + key + "' is not an array");
   out.reserve(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) {
-    const std::string w = "the report's feature edge " + std::to_string(i);
+    const std::string w = "the report's " + item + " " + std::to_string(i);
     if (!edges[i].is_array() || edges[i].size() != 2) throw Invalid_report_error(w + " is not a pair of vertices");
     const std::vector<std::uint32_t> vs = vertex_list(edges[i], mesh.number_of_vertices(), w);
     const Vertex_pair e(std::min(vs[0], vs[1]), std::max(vs[0], vs[1]));
@@ -201,6 +199,35 @@ std::vector<Vertex_pair> feature_edges(const Mesh& mesh, const Json& report) {
     out.push_back(e);
   }
   return out;
+}
+
+// The report's `feature_coverage.edges` (the feature edges, theta > rho); none if the report has no
+// such list.
+std::vector<Vertex_pair> feature_edges(const Mesh& mesh, const Json& report) {
+  auto coverage = report.find("feature_coverage");
+  if (coverage == report.end() || !coverage->is_object() || !coverage->contains("edges")) return {};
+  return edge_list(mesh, (*coverage)["edges"], "feature_coverage.edges", "feature edge");
+}
+
+// The report's `feature_coverage.off_straight_chains` (the feature edges on no straight chain, the
+// share of the feature weight they hold, and whether the tool warned of it) for the viewer's layer;
+// null if the report has none.
+Json off_chains_json(const Mesh& mesh, const Json& report) {
+  auto coverage = report.find("feature_coverage");
+  if (coverage == report.end() || !coverage->is_object() || !coverage->contains("off_straight_chains")) return {};
+  const Json& off = (*coverage)["off_straight_chains"];
+  if (!off.is_object() || !off.contains("edges"))
+    throw Invalid_report_error("the report's 'feature_coverage.off_straight_chains' is not an object with 'edges'");
+  std::vector<std::uint32_t> pairs;
+  for (const Vertex_pair& e :
+       edge_list(mesh, off["edges"], "feature_coverage.off_straight_chains.edges", "feature edge off the chains"))
+    pairs.insert(pairs.end(), {e.first, e.second});
+  const Json weight = off.contains("weight") && off["weight"].is_number() ? off["weight"] : Json();
+  return {{"min_edges", off.value("min_edges", 0)},
+          {"weight", weight},
+          {"warning", weight.is_number() && weight.get<double>() > zigzag_warning_share},
+          {"count", pairs.size() / 2},
+          {"edges", uint_array(pairs)}};
 }
 
 // The geometry of one stage: patches, paths, T-junctions (regular interior vertices with exactly
@@ -377,6 +404,7 @@ Json partition_data(const Mesh& mesh, const Mesh_arrays& a, const Json& report) 
   data["method"] = report.value("method", std::string());
   data["mesh"] = mesh_json(a);
   data["feature_curves"] = feature_curves_json(a, report);
+  data["off_chains"] = off_chains_json(mesh, report);
   add_stages(data, mesh, a, report);
   return data;
 }
@@ -436,7 +464,12 @@ nlohmann::ordered_json view_report(const std::string& input, const std::string& 
   Json curves = Json::array();
   for (const auto& c : r.feature_curves) curves.push_back({{"vertices", c.vertices}, {"type", qmp::to_string(c.type)}});
   report["feature_curves"] = std::move(curves);
-  report["feature_coverage"] = {{"weight", r.coverage.covered}, {"edges", r.feature_edges}};
+  report["feature_coverage"] = {{"weight", r.coverage.covered},
+                                {"edges", r.feature_edges},
+                                {"off_straight_chains",
+                                 {{"min_edges", straight_chain_min_edges},
+                                  {"weight", r.off_straight_chains},
+                                  {"edges", r.feature_edges_off_chains}}}};
   report["face_patch"] = r.face_patch;
   return report;
 }

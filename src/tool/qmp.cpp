@@ -153,6 +153,13 @@ bool is_command(const std::string& name) {
 // The share of the feature edges' weight on paths, or null when the mesh has no feature edge.
 Json coverage_json(const qmp::Feature_coverage& c) { return c.feature_edges > 0 ? Json(c.covered) : Json(); }
 
+// The feature weight on no straight chain (doc/report.md): its share, null without feature edges.
+Json off_straight_chains_json(const Partition_outcome& r) {
+  return {{"min_edges", straight_chain_min_edges},
+          {"weight", r.coverage.feature_edges > 0 ? Json(r.off_straight_chains) : Json()},
+          {"edges", r.feature_edges_off_chains}};
+}
+
 // The same for the summary.
 std::string coverage_text(const qmp::Feature_coverage& c, double rho) {
   std::ostringstream out;
@@ -193,7 +200,8 @@ Json report_json(const std::string& input, const Partition_options& options, con
   report["feature_coverage"] = {{"weight", coverage_json(r.coverage)},
                                 {"feature_edges", r.coverage.feature_edges},
                                 {"covered_edges", r.coverage.covered_edges},
-                                {"edges", r.feature_edges}};
+                                {"edges", r.feature_edges},
+                                {"off_straight_chains", off_straight_chains_json(r)}};
   Json stages = Json::array();
   for (const Stage_result& st : r.stages) {
     Json stage = {{"name", st.name},
@@ -334,6 +342,7 @@ int run_partition(const std::vector<std::string>& args) {
   check_outputs(input, {output, report_file, html_file, layout_file});
 
   Partition_outcome r = compute_partition(input, options);
+  std::cerr << zigzag_warning(input, r);
 
   // Everything is computed: write each output to its temporary file, then rename them all.
   std::vector<Staged_file> staged;
