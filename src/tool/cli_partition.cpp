@@ -2,6 +2,7 @@
 #include "cli_common.h"
 
 #include <qmp/IO/read_quad_mesh.h>
+#include <qmp/feature_curves.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -220,6 +221,18 @@ Stage_result stage_result(const std::string& name, const qmp::Stage_record& r, d
 
 }  // namespace
 
+std::string zigzag_warning(const std::string& input, const Partition_outcome& r) {
+  if (r.off_straight_chains <= zigzag_warning_share) return {};
+  std::ostringstream out;
+  out << "qmp: warning: " << input << ": " << r.off_straight_chains << " of the feature weight ("
+      << r.feature_edges_off_chains.size() << " of " << r.coverage.feature_edges
+      << " feature edges) lies on no straight chain of " << straight_chain_min_edges
+      << " or more feature edges: the sharp edges do not run along the quad edges but zigzag across the quads, "
+         "and no straight path, no feature curve, can follow them. Remesh with the quads aligned to the sharp "
+         "edges (a feature-aligned remesher, e.g. QuadriFlow with its sharp-feature option).\n";
+  return out.str();
+}
+
 Partition_outcome compute_partition(const std::string& input, const Partition_options& options) {
   options.check();
   Partition_outcome out;
@@ -307,35 +320,8 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
 #ifdef QMP_WITH_BSPLINE
     if (options.tolerance) {
       clock = std::chrono::steady_clock::now();  // the stages' times are the recorder's
-      namespace bp = qmp::bspline::parameters;
-      const auto fit = [&](const auto& tolerance) {
-        return bp::samples_per_quad(
-            options.fit_samples_per_quad,
-            bp::feature_angle(options.fit_feature_angle, bp::exact_deviation(options.fit_exact_deviation, tolerance)));
-      };
-      out.tolerance =
-          options.tolerance->absolute
-              ? qmp::bspline::reduce_to_tolerance(out.mesh, mg,
-                                                  fit(bp::absolute_tolerance(options.tolerance->value, np)))
-              : qmp::bspline::reduce_to_tolerance(out.mesh, mg, fit(bp::tolerance(options.tolerance->value, np)));
+      out.tolerance = reduce_to_tolerance(input, out.mesh, mg, options, method);
       lap("tolerance");
-      const qmp::bspline::Tolerance_layout& t = *out.tolerance;
-      auto round_up = [](double x) {  // to 3 significant digits, so that the value suggested is enough
-        const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2);
-        return std::ceil(x / unit) * unit;
-      };
-      if (!t.within_tolerance) {
-        const qmp::bspline::Patch_deviation& worst =
-            *std::max_element(t.deviation.patches.begin(), t.deviation.patches.end(),
-                              [](const auto& a, const auto& b) { return a.max < b.max; });
-        std::ostringstream message;
-        message << input << ": the paper's layout itself deviates by " << t.deviation.max_relative
-                << " of the bounding-box diagonal (" << t.deviation.max << ", at patch " << worst.patch
-                << "), beyond the tolerance " << t.tolerance / t.bbox_diagonal << " (" << t.tolerance
-                << "): removing paths cannot bring it within; give --tolerance " << round_up(t.deviation.max_relative)
-                << " or more";
-        throw std::runtime_error(message.str());
-      }
     }
 #endif
   });
@@ -345,6 +331,12 @@ Partition_outcome compute_partition(const std::string& input, const Partition_op
   out.statistics = mg.statistics();
   out.coverage = mg.feature_coverage(qmp::parameters::rho(options.rho));
   out.feature_edges = mg.feature_edge_vertices(options.rho);  // those the coverage just decided, kept
+  if (out.coverage.feature_edges > 0) {
+    // at least 0: the share on chains sums the weights in another order than the total
+    out.off_straight_chains =
+        std::max(0.0, 1 - qmp::straight_chain_coverage(mg, options.rho, straight_chain_min_edges));
+    out.feature_edges_off_chains = qmp::feature_edges_off_straight_chains(mg, options.rho, straight_chain_min_edges);
+  }
   out.paths = mg.indexed_paths();
   out.feature_curves = mg.feature_curve_records();
   out.extraordinary_vertices = mg.extraordinary_vertices();
