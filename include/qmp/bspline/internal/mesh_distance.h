@@ -97,7 +97,9 @@ class Mesh_distance {
   Mesh_distance(const FaceGraph& g, VPM vpm, FIM fim, bool local) {
     using Traits = boost::graph_traits<FaceGraph>;
     const auto vim = CGAL::get_initialized_vertex_index_map(g);
-    point_.assign(num_vertices(g), Point_3::Zero());
+    std::size_t vertex_count = 0;  // beyond num_vertices(g) where a mesh has removed vertices
+    for (auto v : vertices(g)) vertex_count = std::max(vertex_count, static_cast<std::size_t>(get(vim, v)) + 1);
+    point_.assign(vertex_count, Point_3::Zero());
     bool first = true;
     for (auto v : vertices(g)) {
       const auto& p = get(vpm, v);
