@@ -55,8 +55,8 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
                          dihedral angle exceeds A on most of its edges, A in (0, pi), radians
                          or with the unit deg or rad (default 0.4)
     --samples-per-quad K  samples per quad along u and along v for the deviation (default 8)
-    --threads N          threads for the deviation (default: all cores); the results are the
-                         same whatever N
+    --threads N          threads for the deviation and the STEP export (default: all cores);
+                         the results are the same whatever N
     --exact-deviation    search every sample's closest point over the whole mesh instead of from
                          the quad it lies over (slower; equal up to rounding)
     --report FILE        JSON (doc/bspline.md): the partition's counts; the fitting; the
