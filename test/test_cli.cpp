@@ -616,6 +616,16 @@ TEST(Cli, EveryAngleOptionTakesRadiansOrAUnit) {
   const Cli_run stages = run_qmp("fit " + off + " --quiet --stages");
   EXPECT_EQ(stages.status, 2) << "the fit report has no stages: --stages only feeds the page";
   EXPECT_NE(stages.err.find("option --stages"), std::string::npos) << stages.err;
+
+  // qmp fit --report - as qmp partition's: the report instead of the summary, no file named -
+  const Cli_run fit_report = run_qmp("fit " + off + " --report -");
+  ASSERT_EQ(fit_report.status, 0) << fit_report.err;
+  EXPECT_EQ(fit_report.out.rfind("{\n", 0), 0u) << "the report instead of the summary";
+  EXPECT_GT(nlohmann::json::parse(fit_report.out)["deviation"]["max"].get<double>(), 0);
+  EXPECT_FALSE(std::filesystem::exists("-"));
+  const Cli_run quiet_report = run_qmp("fit " + off + " --quiet --report -");
+  EXPECT_EQ(quiet_report.status, 2);
+  EXPECT_NE(quiet_report.err.find("option --quiet"), std::string::npos) << quiet_report.err;
 }
 
 // `qmp COMMAND --help` prints that command's own help; `qmp` alone a short usage.

@@ -121,13 +121,19 @@ def test_the_gil_is_released_while_partitioning(bracket_file):
     t = threading.Thread(target=count)
     t.start()
     try:
-        before = len(ticks)
-        qmp.partition(V, F, method="fc")
-        during = len(ticks) - before
+        # On a loaded machine the counting thread may get no core during one call: up to 20 calls.
+        # Were the GIL held, no call would see more than the few ticks of a switch interval.
+        most = 0
+        for _ in range(20):
+            before = len(ticks)
+            qmp.partition(V, F, method="fc")
+            most = max(most, len(ticks) - before)
+            if most > 100:
+                break
     finally:
         done.set()
         t.join()
-    assert during > 100
+    assert most > 100
 
 
 @pytest.mark.parametrize(

@@ -59,7 +59,8 @@ qmp fit INPUT [partition options] [--samples-per-quad K] [--report FIT.json] [--
                          the results are the same whatever N
     --exact-deviation    search every sample's closest point over the whole mesh instead of from
                          the quad it lies over (slower; equal up to rounding)
-    --report FILE        JSON (doc/bspline.md): the partition's counts; the fitting; the
+    --report FILE        JSON (doc/bspline.md; `-`: to standard output, instead of the
+                         summary): the partition's counts; the fitting; the
                          deviation (max, rms, absolute and relative to the bounding-box
                          diagonal) overall and per patch; the continuity across boundaries
                          (gaps, normal jumps on smooth and feature chains); with --step or
@@ -159,6 +160,8 @@ Fit_options parse(const std::vector<std::string>& args, Partition_options& parti
 #endif
   // Two outputs on one file, or an output on the input, would silently lose a file (files are
   // compared, not names; read-only files and missing folders are refused before computing).
+  if (o.quiet && o.report == "-")
+    throw Usage_error("option --quiet does nothing with --report -, which prints the report instead of the summary");
   check_outputs(o.input, {o.report, o.surfaces, o.sampled, o.step, o.iges, o.html});
   return o;
 }
@@ -577,15 +580,20 @@ int run_fit(const std::vector<std::string>& args) {
       o.iges, "iges", [&](const std::string& p) { return qmp::bspline::write_IGES(p, model); },
       [&](const std::string& p) { qmp::bspline::write_IGES(p, surfaces); });
 #endif
+  std::string report_text;  // with --report -: printed instead of the summary
   if (!o.report.empty()) {
     Json j = report_json(o, partition, r, d, c, timings, cad);
     if (o.watertight)
       j["continuity"]["face_creases"] = face_creases_json(qmp::bspline::measure_face_creases(model.patches));
     j["inverted_quads"] = {{"count", inverted.size()}, {"faces", inverted}};
-    stage(staged, o.report, json_file(o.report, j));
+    if (o.report == "-")
+      report_text = j.dump(1) + "\n";
+    else
+      stage(staged, o.report, json_file(o.report, j));
   }
   for (Staged_file& f : staged) f.commit();
-  std::cout << summary.str() << std::flush;
+  std::cout << (o.report == "-" ? report_text : summary.str()) << std::flush;
+  if (!std::cout) throw Output_error("cannot write to standard output");
   return 0;
 }
 
