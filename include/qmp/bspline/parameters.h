@@ -51,93 +51,37 @@ namespace parameters {
 
 using qmp::parameters::default_values;
 
+// Each parameter as CGAL writes its free functions: `name(k)` starts a pack, `name(k, np)` puts it in
+// front of the pack `np` (qmp's or CGAL's), so that the module's parameters can follow the partition's.
+#define QMP_BSPLINE_NAMED_PARAMETER(TAG, NAME)                                                    \
+  template <typename K>                                                                           \
+  Named_parameters<K, qmp::internal_np::TAG> NAME(const K& k) {                                   \
+    return Named_parameters<K, qmp::internal_np::TAG>(k);                                         \
+  }                                                                                               \
+  template <typename K, typename T, typename Tag, typename Base>                                  \
+  Named_parameters<K, qmp::internal_np::TAG, CGAL::Named_function_parameters<T, Tag, Base>> NAME( \
+      const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {                      \
+    return {k, np};                                                                               \
+  }
 /// The deviation is measured at k x k samples per quad of each patch (default 8; k >= 1).
-template <typename K>
-Named_parameters<K, qmp::internal_np::samples_per_quad_t> samples_per_quad(const K& k) {
-  return Named_parameters<K, qmp::internal_np::samples_per_quad_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(samples_per_quad_t, samples_per_quad)
 /// Whether `measure_deviation()` returns every sample with its distance (default `false`), e.g.
 /// to write a colour map.
-template <typename K>
-Named_parameters<K, qmp::internal_np::keep_samples_t> keep_samples(const K& k) {
-  return Named_parameters<K, qmp::internal_np::keep_samples_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(keep_samples_t, keep_samples)
 /// Watertight fitting: a boundary chain lies on a feature curve (and stays sharp) when the
 /// dihedral angle exceeds this bound (radians, default 0.4, the tool's rho) on most of its edges.
-template <typename K>
-Named_parameters<K, qmp::internal_np::feature_angle_t> feature_angle(const K& k) {
-  return Named_parameters<K, qmp::internal_np::feature_angle_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(feature_angle_t, feature_angle)
 /// The continuity measure samples each boundary chain this many times per edge (default 8).
-template <typename K>
-Named_parameters<K, qmp::internal_np::samples_per_edge_t> samples_per_edge(const K& k) {
-  return Named_parameters<K, qmp::internal_np::samples_per_edge_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(samples_per_edge_t, samples_per_edge)
 /// Whether `measure_deviation()` searches every sample's closest point over the whole mesh, even
 /// when it knows the partition and so the quad each sample lies over (default `false`).
-template <typename K>
-Named_parameters<K, qmp::internal_np::exact_deviation_t> exact_deviation(const K& k) {
-  return Named_parameters<K, qmp::internal_np::exact_deviation_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(exact_deviation_t, exact_deviation)
 /// The tolerance layout (tolerance_layout.h): the largest deviation allowed of every fitted
 /// surface, as a fraction of the mesh's bounding-box diagonal, in (0, 1).
-template <typename K>
-Named_parameters<K, qmp::internal_np::tolerance_t> tolerance(const K& k) {
-  return Named_parameters<K, qmp::internal_np::tolerance_t>(k);
-}
-
+QMP_BSPLINE_NAMED_PARAMETER(tolerance_t, tolerance)
 /// The same bound in the mesh's units (> 0), instead of `tolerance`.
-template <typename K>
-Named_parameters<K, qmp::internal_np::absolute_tolerance_t> absolute_tolerance(const K& k) {
-  return Named_parameters<K, qmp::internal_np::absolute_tolerance_t>(k);
-}
-
-/// `tolerance(t)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::tolerance_t, CGAL::Named_function_parameters<T, Tag, Base>> tolerance(
-    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
-
-/// `absolute_tolerance(t)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::absolute_tolerance_t, CGAL::Named_function_parameters<T, Tag, Base>>
-absolute_tolerance(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
-
-/// `feature_angle(a)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::feature_angle_t, CGAL::Named_function_parameters<T, Tag, Base>> feature_angle(
-    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
-
-/// `samples_per_quad(k)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::samples_per_quad_t, CGAL::Named_function_parameters<T, Tag, Base>>
-samples_per_quad(const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
-
-/// `keep_samples(b)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::keep_samples_t, CGAL::Named_function_parameters<T, Tag, Base>> keep_samples(
-    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
-
-/// `exact_deviation(b)` followed by the parameters of the pack `np`.
-template <typename K, typename T, typename Tag, typename Base>
-Named_parameters<K, qmp::internal_np::exact_deviation_t, CGAL::Named_function_parameters<T, Tag, Base>> exact_deviation(
-    const K& k, const CGAL::Named_function_parameters<T, Tag, Base>& np) {
-  return {k, np};
-}
+QMP_BSPLINE_NAMED_PARAMETER(absolute_tolerance_t, absolute_tolerance)
+#undef QMP_BSPLINE_NAMED_PARAMETER
 
 }  // namespace parameters
 }  // namespace bspline
