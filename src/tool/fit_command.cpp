@@ -494,13 +494,14 @@ int run_fit(const std::vector<std::string>& args) {
                                                : qmp::bspline::measure_deviation(r.mesh, surfaces, deviation_np);
   lap("deviation");
   const qmp::bspline::Continuity_report c =
-      o.watertight ? qmp::bspline::measure_continuity(model, d.bbox_diagonal)
-                   : qmp::bspline::measure_continuity(
-                         model,
-                         [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& {
-                           return surfaces[p].surface;
-                         },
-                         d.bbox_diagonal);
+      r.tolerance    ? std::move(r.tolerance->layout.joins)  // measured by its joins check, on this model
+      : o.watertight ? qmp::bspline::measure_continuity(model, d.bbox_diagonal)
+                     : qmp::bspline::measure_continuity(
+                           model,
+                           [&surfaces](std::size_t p) -> const qmp::bspline::Uniform_bicubic_surface& {
+                             return surfaces[p].surface;
+                           },
+                           d.bbox_diagonal);
   lap("continuity");
   const std::size_t patch_count = o.watertight ? model.patches.size() : surfaces.size();
 
